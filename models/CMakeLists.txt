@@ -1,0 +1,10 @@
+# One library per model folder; models/common holds what every device model shares.
+add_subdirectory(common)
+add_subdirectory(bus)
+add_subdirectory(memory)
+add_subdirectory(clint)
+add_subdirectory(plic)
+add_subdirectory(uart)
+add_subdirectory(simctl)
+add_subdirectory(cpu)
+add_subdirectory(gdb)

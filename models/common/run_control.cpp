@@ -1,0 +1,37 @@
+#include "run_control.h"
+
+#include <systemc>
+
+namespace rvp {
+
+const char* stop_kind_name(StopKind kind) {
+    switch (kind) {
+    case StopKind::Running: return "running";
+    case StopKind::FirmwareExit: return "firmware_exit";
+    case StopKind::Trap: return "trap";
+    case StopKind::BusError: return "bus_error";
+    case StopKind::TimeLimit: return "time_limit";
+    case StopKind::Error: return "error";
+    }
+    return "unknown";
+}
+
+void RunControl::firmware_exit(std::int32_t code) {
+    if (stopped()) return;
+    kind_ = StopKind::FirmwareExit;
+    exit_code_ = code;
+    stop();
+}
+
+void RunControl::fail(StopKind kind, const std::string& message) {
+    if (stopped()) return;
+    kind_ = kind;
+    message_ = message;
+    stop();
+}
+
+void RunControl::stop() {
+    if (sc_core::sc_is_running()) sc_core::sc_stop();
+}
+
+}  // namespace rvp

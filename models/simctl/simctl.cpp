@@ -1,0 +1,60 @@
+#include "simctl/simctl.h"
+
+#include <cstdio>
+
+namespace rvp {
+
+config::ModelSpec SimCtl::config_spec() {
+    using config::Kind;
+    return {"simctl", "Simulation control device: exit code, putchar console, phase markers",
+            {{"echo", Kind::Boolean, "true", "", "", {},
+              "Copy PUTCHAR output to the VP's standard output (it always goes into the report)"}}};
+}
+
+const std::vector<RegisterSpec>& SimCtl::register_table() {
+    static const std::vector<RegisterSpec> table = {
+#define RVP_REG(DEV, NAME, OFFSET, RESET, ACCESS, DOC) {#NAME, OFFSET, RESET, Access::ACCESS, DOC},
+#define RVP_FIELD(DEV, REG, NAME, LSB, WIDTH, DOC)
+#include "simctl/simctl_regs.def"
+#undef RVP_REG
+#undef RVP_FIELD
+    };
+    return table;
+}
+
+SimCtl::SimCtl(sc_core::sc_module_name name, const config::Section& cfg, RunControl& run)
+    : RegisterDevice(name), run_(run), echo_(cfg.boolean("echo")) {
+    for (const RegisterSpec& spec : register_table()) {
+        const std::string reg = spec.name;
+        if (reg == "EXIT")
+            registers.add(spec, {}, [this](std::uint32_t v) {
+                run_.firmware_exit(static_cast<std::int32_t>(v));
+            });
+        else if (reg == "PUTCHAR")
+            registers.add(spec, {}, [this](std::uint32_t v) {
+                const char c = static_cast<char>(v & 0xFF);
+                console_ += c;
+                if (echo_) {
+                    std::fputc(c, stdout);
+                    if (c == '\n') std::fflush(stdout);
+                }
+            });
+        else if (reg == "MARK")
+            registers.add(spec, {}, [this](std::uint32_t v) { marks_.emplace_back(access_time(), v); });
+        else if (reg == "TIME_LO")
+            registers.add(spec, [this] {
+                latched_ns_ = static_cast<std::uint64_t>(access_time().to_seconds() * 1e9 + 0.5);
+                return static_cast<std::uint32_t>(latched_ns_);
+            });
+        else if (reg == "TIME_HI")
+            registers.add(spec, [this] { return static_cast<std::uint32_t>(latched_ns_ >> 32); });
+        else
+            registers.add(spec);
+    }
+}
+
+nlohmann::ordered_json SimCtl::metrics() const {
+    return {{"console_text", console_}, {"marks", marks_.size()}};
+}
+
+}  // namespace rvp

@@ -1,0 +1,46 @@
+// Simulation control: the firmware ends the run by writing its exit code, prints without UART
+// timing through PUTCHAR, marks its phases (MARK) and reads simulated time (TIME_LO/HI).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/register_device.h"
+#include "common/run_control.h"
+#include "vp/config/config.h"
+
+namespace rvp {
+
+class SimCtl : public RegisterDevice {
+public:
+    static config::ModelSpec config_spec();  // model "simctl"
+    static const std::vector<RegisterSpec>& register_table();
+    // Register offsets, from the same table.
+    enum Reg : std::uint32_t {
+#define RVP_REG(DEV, NAME, OFFSET, RESET, ACCESS, DOC) NAME = OFFSET,
+#define RVP_FIELD(DEV, REG, NAME, LSB, WIDTH, DOC)
+#include "simctl/simctl_regs.def"
+#undef RVP_REG
+#undef RVP_FIELD
+    };
+
+    SimCtl(sc_core::sc_module_name name, const config::Section& cfg, RunControl& run);
+
+    const std::string& console_text() const { return console_; }
+    // (time, phase id) pairs in the order the firmware wrote them.
+    const std::vector<std::pair<sc_core::sc_time, std::uint32_t>>& marks() const { return marks_; }
+    nlohmann::ordered_json metrics() const;
+
+private:
+    RunControl& run_;
+    bool echo_;
+    std::string console_;
+    std::vector<std::pair<sc_core::sc_time, std::uint32_t>> marks_;
+    std::uint64_t latched_ns_ = 0;
+};
+
+}  // namespace rvp

@@ -1,0 +1,172 @@
+#include "uart/uart.h"
+
+#include <cctype>
+#include <cstdio>
+
+namespace rvp {
+
+config::ModelSpec Uart::config_spec() {
+    using config::Kind;
+    return {"uart", "Console UART (Xilinx AXI UART Lite register layout, 8-N-1)",
+            {{"baud", Kind::Baud, "115200", "300", "4000000", {}, "Line rate in bits per second"},
+             {"console", Kind::Boolean, "true", "", "", {},
+              "Copy transmitted bytes to the VP's standard output (they always go into the report)"},
+             {"rx_input", Kind::String, "", "", "", {},
+              "Bytes played onto the RX line (C escapes \\n \\r \\t \\\\ \\xHH allowed)"},
+             {"rx_start", Kind::Time, "0s", "0s", "", {}, "When the RX line starts playing rx_input"}}};
+}
+
+const std::vector<RegisterSpec>& Uart::register_table() {
+    static const std::vector<RegisterSpec> table = {
+#define RVP_REG(DEV, NAME, OFFSET, RESET, ACCESS, DOC) {#NAME, OFFSET, RESET, Access::ACCESS, DOC},
+#define RVP_FIELD(DEV, REG, NAME, LSB, WIDTH, DOC)
+#include "uart/uart_regs.def"
+#undef RVP_REG
+#undef RVP_FIELD
+    };
+    return table;
+}
+
+namespace {
+// Field masks from the same table.
+enum Field : std::uint32_t {
+#define RVP_REG(DEV, NAME, OFFSET, RESET, ACCESS, DOC)
+#define RVP_FIELD(DEV, REG, NAME, LSB, WIDTH, DOC) REG##_##NAME = ((1u << (WIDTH)) - 1) << (LSB),
+#include "uart/uart_regs.def"
+#undef RVP_REG
+#undef RVP_FIELD
+};
+
+std::string unescape(const std::string& s) {
+    std::string out;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (s[i] != '\\' || i + 1 == s.size()) {
+            out += s[i];
+            continue;
+        }
+        const char c = s[++i];
+        switch (c) {
+        case 'n': out += '\n'; break;
+        case 'r': out += '\r'; break;
+        case 't': out += '\t'; break;
+        case '\\': out += '\\'; break;
+        case 'x':
+            if (i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
+                std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
+                out += static_cast<char>(std::stoi(s.substr(i + 1, 2), nullptr, 16));
+                i += 2;
+                break;
+            }
+            [[fallthrough]];
+        default: out += '\\'; out += c;
+        }
+    }
+    return out;
+}
+}  // namespace
+
+Uart::Uart(sc_core::sc_module_name name, const config::Section& cfg)
+    : RegisterDevice(name),
+      byte_time_(sc_core::sc_time(10.0 / static_cast<double>(cfg.baud("baud")), sc_core::SC_SEC)),
+      console_(cfg.boolean("console")),
+      rx_input_(unescape(cfg.string("rx_input"))),
+      rx_start_(sc_core::sc_time::from_value(static_cast<sc_dt::uint64>(cfg.time_ps("rx_start")))) {
+    for (const RegisterSpec& spec : register_table()) {
+        const std::string reg = spec.name;
+        if (reg == "RX_FIFO")
+            registers.add(spec, [this]() -> std::uint32_t {
+                if (rx_fifo_.empty()) return 0;
+                const std::uint8_t b = rx_fifo_.front();
+                rx_fifo_.pop_front();
+                return b;
+            });
+        else if (reg == "TX_FIFO")
+            registers.add(spec, {}, [this](std::uint32_t v) {
+                if (tx_fifo_.size() >= fifo_depth) {
+                    ++tx_full_writes_;  // the core drops writes to a full FIFO
+                    return;
+                }
+                tx_fifo_.push_back(static_cast<std::uint8_t>(v));
+                tx_kick_.notify(sc_core::SC_ZERO_TIME);
+            });
+        else if (reg == "STAT")
+            registers.add(spec, [this] { return status(); });
+        else if (reg == "CTRL")
+            registers.add(spec, {}, [this](std::uint32_t v) { control(v); });
+        else
+            registers.add(spec);
+    }
+    SC_THREAD(transmitter);
+    if (!rx_input_.empty()) SC_THREAD(rx_feeder);
+}
+
+std::uint32_t Uart::status() {
+    std::uint32_t s = 0;
+    if (!rx_fifo_.empty()) s |= STAT_RX_VALID;
+    if (rx_fifo_.size() >= fifo_depth) s |= STAT_RX_FULL;
+    if (tx_fifo_.empty()) s |= STAT_TX_EMPTY;
+    if (tx_fifo_.size() >= fifo_depth) s |= STAT_TX_FULL;
+    if (interrupts_enabled_) s |= STAT_INTR_EN;
+    if (overrun_) s |= STAT_OVERRUN;
+    overrun_ = false;  // error bits clear on read
+    return s;
+}
+
+void Uart::control(std::uint32_t value) {
+    if (value & CTRL_RST_TX) tx_fifo_.clear();
+    if (value & CTRL_RST_RX) rx_fifo_.clear();
+    interrupts_enabled_ = value & CTRL_ENABLE_INTR;
+}
+
+void Uart::pulse_irq() {
+    if (!interrupts_enabled_ || !irq) return;
+    irq(true);
+    irq(false);
+}
+
+void Uart::transmitter() {
+    for (;;) {
+        while (tx_fifo_.empty()) wait(tx_kick_);
+        wait(byte_time_);  // start bit, 8 data bits, stop bit
+        if (tx_fifo_.empty()) continue;  // FIFO reset while the byte was on the line
+        const char c = static_cast<char>(tx_fifo_.front());
+        tx_fifo_.pop_front();
+        ++tx_bytes_;
+        tx_text_ += c;
+        if (console_) {
+            std::fputc(c, stdout);
+            if (c == '\n') std::fflush(stdout);
+        }
+        if (tx_fifo_.empty()) pulse_irq();
+    }
+}
+
+void Uart::receive(std::uint8_t byte) { rx_arrive(byte); }
+
+void Uart::rx_arrive(std::uint8_t byte) {
+    ++rx_bytes_;
+    if (rx_fifo_.size() >= fifo_depth) {
+        overrun_ = true;
+        ++rx_overruns_;
+        return;
+    }
+    const bool was_empty = rx_fifo_.empty();
+    rx_fifo_.push_back(byte);
+    if (was_empty) pulse_irq();
+}
+
+void Uart::rx_feeder() {
+    wait(rx_start_);
+    for (const char c : rx_input_) {
+        wait(byte_time_);
+        rx_arrive(static_cast<std::uint8_t>(c));
+    }
+}
+
+nlohmann::ordered_json Uart::metrics() const {
+    return {{"tx_text", tx_text_},       {"tx_bytes", tx_bytes_},
+            {"rx_bytes", rx_bytes_},     {"rx_overruns", rx_overruns_},
+            {"tx_dropped", tx_full_writes_}};
+}
+
+}  // namespace rvp

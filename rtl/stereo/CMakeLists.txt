@@ -1,0 +1,15 @@
+# stereo: C++ reference models of the stereo matcher and the triangulation (RTL later).
+add_library(rvp_stereo_ref STATIC
+  ref/stereo_matcher.cpp
+  ref/calibration.cpp
+  ref/triangulation.cpp
+  ref/stereo_keys.cpp)
+target_include_directories(rvp_stereo_ref PUBLIC ${CMAKE_SOURCE_DIR}/rtl ${CMAKE_SOURCE_DIR}/models
+  ${CMAKE_SOURCE_DIR})
+target_link_libraries(rvp_stereo_ref PUBLIC rvp_image rvp_config Eigen3::Eigen ${OpenCV_LIBS})
+target_compile_definitions(rvp_stereo_ref PUBLIC
+  RVP_STEREO_THESIS_CALIBRATION="${CMAKE_CURRENT_SOURCE_DIR}/ref/thesis_calibration.yml")
+
+add_executable(bench_reference_stereo ref/bench/bench_reference_stereo.cpp)
+target_link_libraries(bench_reference_stereo PRIVATE rvp_stereo_ref)
+target_compile_definitions(bench_reference_stereo PRIVATE RVP_SHARED_DATA="${RVP_SHARED_DATA}")

@@ -1,0 +1,17 @@
+// Scenario keys of the stereo matcher (model "stereo"): every constant of digest section 3, with
+// the thesis's values as defaults, and the conversion to the library's parameter struct.
+#pragma once
+
+#include "stereo/ref/stereo_matcher.h"
+#include "vp/config/config.h"
+
+namespace rvp::stereo {
+
+rvp::config::ModelSpec stereo_config_spec();
+
+// Reads a "stereo" section; throws rvp::config::Error at the key's origin when the combination is
+// meaningless (e.g. an even window).
+MatcherParams matcher_params_from(const rvp::config::Section& section);
+
+}  // namespace rvp::stereo
+

@@ -1,0 +1,8 @@
+# One test file per model.
+rvp_add_gtest(test_router SOURCES test_router.cpp LIBS rvp_bus rvp_memory)
+rvp_add_gtest(test_memory SOURCES test_memory.cpp LIBS rvp_memory)
+rvp_add_gtest(test_clint SOURCES test_clint.cpp LIBS rvp_clint)
+rvp_add_gtest(test_plic SOURCES test_plic.cpp LIBS rvp_plic)
+rvp_add_gtest(test_uart SOURCES test_uart.cpp LIBS rvp_uart)
+rvp_add_gtest(test_simctl SOURCES test_simctl.cpp LIBS rvp_simctl)
+rvp_add_gtest(test_register_tables SOURCES test_register_tables.cpp LIBS rvp_uart rvp_clint rvp_plic rvp_simctl)

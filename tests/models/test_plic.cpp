@@ -1,0 +1,79 @@
+// Interrupt controller: gateways, priority and threshold, claim/complete, level re-trigger.
+#include <gtest/gtest.h>
+
+#include "plic/plic.h"
+#include "bus_probe.h"
+
+using namespace rvp;
+
+namespace {
+struct PlicBench {
+    Plic plic{"plic"};
+    test::BusProbe probe;
+    bool meip = false;
+    PlicBench() {
+        probe.socket.bind(plic.socket);
+        plic.external_irq = [this](bool level) { meip = level; };
+    }
+};
+}  // namespace
+
+TEST(Plic, ClaimsTheHighestPriorityEnabledSourceAboveThreshold) {
+    PlicBench b;
+    b.probe.write32(Plic::PRIORITY1, 1);
+    b.probe.write32(Plic::PRIORITY3, 5);
+    b.probe.write32(Plic::ENABLE, (1u << 1) | (1u << 3));
+    b.plic.set_source(1, true);
+    b.plic.set_source(3, true);
+    b.plic.set_source(2, true);  // not enabled: pending but never claimed
+    EXPECT_TRUE(b.meip);
+    EXPECT_EQ(b.probe.read32(Plic::PENDING), (1u << 1) | (1u << 2) | (1u << 3));
+    EXPECT_EQ(b.probe.read32(Plic::CLAIM), 3u);
+    EXPECT_EQ(b.probe.read32(Plic::CLAIM), 1u);
+    EXPECT_FALSE(b.meip);
+    EXPECT_EQ(b.probe.read32(Plic::CLAIM), 0u);  // nothing left
+}
+
+TEST(Plic, ThresholdMasksLowPrioritiesAndPriorityZeroNeverInterrupts) {
+    PlicBench b;
+    b.probe.write32(Plic::PRIORITY1, 2);
+    b.probe.write32(Plic::PRIORITY2, 0);
+    b.probe.write32(Plic::ENABLE, 0b110);
+    b.probe.write32(Plic::THRESHOLD, 2);
+    b.plic.set_source(1, true);
+    b.plic.set_source(2, true);
+    EXPECT_FALSE(b.meip);
+    b.probe.write32(Plic::THRESHOLD, 1);
+    EXPECT_TRUE(b.meip);
+    EXPECT_EQ(b.probe.read32(Plic::THRESHOLD), 1u);
+}
+
+TEST(Plic, PulsesLatchAndLevelsRetriggerAfterComplete) {
+    PlicBench b;
+    b.probe.write32(Plic::PRIORITY1, 1);
+    b.probe.write32(Plic::ENABLE, 0b10);
+    b.plic.set_source(1, true);  // a pulse, as the UART gives
+    b.plic.set_source(1, false);
+    EXPECT_TRUE(b.meip);
+    EXPECT_EQ(b.probe.read32(Plic::CLAIM), 1u);
+    b.probe.write32(Plic::CLAIM, 1);
+    EXPECT_FALSE(b.meip);  // line low: no new request
+
+    b.plic.set_source(1, true);  // a level that stays high
+    EXPECT_EQ(b.probe.read32(Plic::CLAIM), 1u);
+    EXPECT_FALSE(b.meip);
+    b.probe.write32(Plic::CLAIM, 1);
+    EXPECT_TRUE(b.meip);  // still high after complete: pending again
+    EXPECT_EQ(b.plic.metrics()["requests"]["1"], 3);
+}
+
+TEST(Plic, PendingIsReadOnlyAndRegistersAreMaskedToTheirWidth) {
+    PlicBench b;
+    b.probe.write32(Plic::PENDING, 0xFFFF);
+    EXPECT_EQ(b.probe.last, tlm::TLM_OK_RESPONSE);  // ignored, as AXI-Lite peripherals do
+    EXPECT_EQ(b.probe.read32(Plic::PENDING), 0u);
+    b.probe.write32(Plic::PRIORITY1, 0xFF);
+    EXPECT_EQ(b.probe.read32(Plic::PRIORITY1), 7u);
+    b.probe.write32(Plic::ENABLE, 0xFFFFFFFF);
+    EXPECT_EQ(b.probe.read32(Plic::ENABLE), 0xFFFEu);  // sources 1..15
+}

@@ -1,0 +1,94 @@
+// The interconnect: decoding, address errors, DMI translation and invalidation.
+#include <gtest/gtest.h>
+
+#include "bus/router.h"
+#include "memory/memory.h"
+#include "bus_probe.h"
+
+using namespace rvp;
+
+namespace {
+struct DmiInitiator : sc_core::sc_module, tlm::tlm_bw_transport_if<> {
+    tlm::tlm_initiator_socket<> socket{"socket"};
+    sc_dt::uint64 invalidated_start = 0, invalidated_end = 0;
+    explicit DmiInitiator(sc_core::sc_module_name n) : sc_module(n) { socket.bind(*this); }
+    tlm::tlm_sync_enum nb_transport_bw(tlm::tlm_generic_payload&, tlm::tlm_phase&, sc_core::sc_time&) override {
+        return tlm::TLM_COMPLETED;
+    }
+    void invalidate_direct_mem_ptr(sc_dt::uint64 s, sc_dt::uint64 e) override {
+        invalidated_start = s;
+        invalidated_end = e;
+    }
+};
+}  // namespace
+
+TEST(Router, DecodesToTargetsWithLocalAddressesAndRejectsUnmapped) {
+    Router bus("bus");
+    Memory a("a", 0x1000, sc_core::SC_ZERO_TIME, sc_core::SC_ZERO_TIME);
+    Memory b("b", 0x1000, sc_core::sc_time(10, sc_core::SC_NS), sc_core::sc_time(10, sc_core::SC_NS));
+    test::BusProbe probe;
+    probe.socket.bind(bus.initiators);
+    bus.targets.bind(a.socket);
+    bus.targets.bind(b.socket);
+    bus.map("a", 0x1000, 0x1000, 0);
+    bus.map("b", 0x80000000, 0x1000, 1);
+    sc_core::sc_start(sc_core::SC_ZERO_TIME);  // multi-sockets resolve their bindings at elaboration
+
+    probe.write32(0x80000010, 0xCAFEF00D);
+    EXPECT_EQ(probe.last, tlm::TLM_OK_RESPONSE);
+    EXPECT_EQ(probe.delay, sc_core::sc_time(10, sc_core::SC_NS));
+    std::uint32_t raw = 0;
+    std::memcpy(&raw, b.data() + 0x10, 4);  // the target saw local address 0x10
+    EXPECT_EQ(raw, 0xCAFEF00Du);
+    EXPECT_EQ(probe.read32(0x80000010), 0xCAFEF00Du);
+
+    probe.read32(0x3000);  // between regions
+    EXPECT_EQ(probe.last, tlm::TLM_ADDRESS_ERROR_RESPONSE);
+    probe.read32(0x1FFE);  // straddles the end of region a
+    EXPECT_EQ(probe.last, tlm::TLM_ADDRESS_ERROR_RESPONSE);
+    EXPECT_EQ(bus.metrics()["decode_errors"], 2);
+}
+
+TEST(Router, RejectsOverlappingRegions) {
+    Router bus("bus");
+    bus.map("a", 0x1000, 0x1000, 0);
+    EXPECT_THROW(bus.map("b", 0x1800, 0x1000, 1), std::logic_error);
+}
+
+TEST(Router, TranslatesDmiRangesAndInvalidationsToGlobalAddresses) {
+    Router bus("bus");
+    Memory mem("mem", 0x2000, sc_core::SC_ZERO_TIME, sc_core::SC_ZERO_TIME);
+    DmiInitiator init("init");
+    init.socket.bind(bus.initiators);
+    bus.targets.bind(mem.socket);
+    bus.map("mem", 0x40000000, 0x1000, 0);  // window smaller than the memory: DMI must be clipped
+    sc_core::sc_start(sc_core::SC_ZERO_TIME);
+
+    tlm::tlm_generic_payload trans;
+    trans.set_address(0x40000100);
+    trans.set_command(tlm::TLM_READ_COMMAND);
+    tlm::tlm_dmi dmi;
+    ASSERT_TRUE(init.socket->get_direct_mem_ptr(trans, dmi));
+    EXPECT_EQ(dmi.get_start_address(), 0x40000000u);
+    EXPECT_EQ(dmi.get_end_address(), 0x40000FFFu);
+    EXPECT_EQ(dmi.get_dmi_ptr(), mem.data());
+
+    mem.socket->invalidate_direct_mem_ptr(0x100, 0x1FFF);
+    EXPECT_EQ(init.invalidated_start, 0x40000100u);
+    EXPECT_EQ(init.invalidated_end, 0x40000FFFu);
+}
+
+TEST(Router, DebugAccessReachesTargetsWithoutSideEffectsOnCounters) {
+    Router bus("bus");
+    Memory mem("mem", 0x100, sc_core::SC_ZERO_TIME, sc_core::SC_ZERO_TIME);
+    test::BusProbe probe;
+    probe.socket.bind(bus.initiators);
+    bus.targets.bind(mem.socket);
+    bus.map("mem", 0x100, 0x100, 0);
+    sc_core::sc_start(sc_core::SC_ZERO_TIME);
+    std::uint8_t bytes[4] = {1, 2, 3, 4};
+    EXPECT_EQ(bus.debug_access(tlm::TLM_WRITE_COMMAND, 0x1FC, bytes, 4), 4u);
+    EXPECT_EQ(bus.debug_access(tlm::TLM_WRITE_COMMAND, 0x300, bytes, 4), 0u);
+    EXPECT_EQ(mem.data()[0xFF], 4);
+    EXPECT_EQ(mem.metrics()["writes"], 0);
+}

@@ -1,0 +1,10 @@
+# Stereo matcher and triangulation references, on the real chessboard pairs of shared/data.
+add_library(rvp_stereo_test_data STATIC chessboard_pairs.cpp match_evaluation.cpp)
+target_link_libraries(rvp_stereo_test_data PUBLIC rvp_stereo_ref)
+target_include_directories(rvp_stereo_test_data PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(rvp_stereo_test_data PRIVATE
+  RVP_SHARED_DATA="${RVP_SHARED_DATA}" RVP_BINARY_DIR="${CMAKE_BINARY_DIR}")
+
+rvp_add_gtest(test_stereo_matcher SOURCES test_stereo_matcher.cpp LIBS rvp_stereo_test_data)
+rvp_add_gtest(test_stereo_triangulation SOURCES test_stereo_triangulation.cpp LIBS rvp_stereo_test_data)
+rvp_add_gtest(test_stereo_keys SOURCES test_stereo_keys.cpp LIBS rvp_stereo_ref)

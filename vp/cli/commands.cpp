@@ -1,0 +1,282 @@
+#include "vp/cli/commands.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include <fmt/core.h>
+#include <systemc>
+
+#include "common/input_error.h"
+#include "common/log.h"
+#include "common/run_control.h"
+#include "gdb/gdb_server.h"
+#include "vp/platform/soc.h"
+#include "vp/scenario/scenario.h"
+
+#ifndef RVP_DEFAULT_FIRMWARE_DIR
+#define RVP_DEFAULT_FIRMWARE_DIR "firmware"
+#endif
+
+namespace rvp::cli {
+
+namespace fs = std::filesystem;
+
+std::string firmware_dir() {
+    if (const char* dir = std::getenv("ROBOT_VP_FIRMWARE_DIR")) return dir;
+    return RVP_DEFAULT_FIRMWARE_DIR;
+}
+
+namespace {
+
+config::Registry platform_registry() {
+    config::Registry registry;
+    Soc::declare(registry);
+    return registry;
+}
+
+void print_error(const std::string& message) { std::fprintf(stderr, "robot-vp: error: %s\n", message.c_str()); }
+
+nlohmann::ordered_json config_json(const config::Settings& settings) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::object();
+    for (const auto& model : settings.registry().models()) {
+        nlohmann::ordered_json keys = nlohmann::ordered_json::object();
+        for (const auto& key : model.keys)
+            keys[key.name] = config::format_value(key, settings.at(model.name, key.name).value);
+        out[model.name] = keys;
+    }
+    return out;
+}
+
+void show_config(const Scenario& s, const config::Settings& settings) {
+    std::printf("# effective configuration of %s (value  # where it came from)\n", s.file.c_str());
+    std::printf("name: %s\nseed: %llu\nfirmware: %s\ntime_limit: %s\n", s.name.c_str(),
+                static_cast<unsigned long long>(s.seed), s.firmware.c_str(),
+                config::format_time_ps(s.time_limit_ps).c_str());
+    for (const auto& model : settings.registry().models()) {
+        if (model.keys.empty()) continue;
+        std::printf("%s:\n", model.name.c_str());
+        for (const auto& key : model.keys) {
+            const config::Setting& v = settings.at(model.name, key.name);
+            const std::string value = config::format_value(key, v.value);
+            const bool quote = key.kind == config::Kind::String;
+            std::printf("  %s: %s%s%s  # %s\n", key.name.c_str(), quote ? "\"" : "", value.c_str(),
+                        quote ? "\"" : "", v.origin.where().c_str());
+        }
+    }
+}
+
+// One progress line on a terminal, redrawn in place.
+class Progress {
+public:
+    explicit Progress(bool enabled) : enabled_(enabled) {}
+    void show(double simulated_s, double wall_s) {
+        if (!enabled_) return;
+        std::fprintf(stderr, "\r  simulated %.6f s  wall %.1f s  speed %.3gx real time   ", simulated_s, wall_s,
+                     wall_s > 0 ? simulated_s / wall_s : 0.0);
+        std::fflush(stderr);
+        drawn_ = true;
+    }
+    void clear() {
+        if (drawn_) std::fprintf(stderr, "\r%80s\r", "");
+        drawn_ = false;
+    }
+private:
+    bool enabled_;
+    bool drawn_ = false;
+};
+
+std::string describe(const Expectation& e) {
+    std::string what = e.metric + " " + op_name(e.op) + " ";
+    if (e.op == Expectation::Op::Within) return what + fmt::format("[{}, {}]", e.low, e.high);
+    if (e.op == Expectation::Op::Contains || !e.numeric) return what + "\"" + e.text + "\"";
+    return what + fmt::format("{}", e.number);
+}
+
+}  // namespace
+
+int run(const RunOptions& options) {
+    const config::Registry registry = platform_registry();
+    config::Settings settings(registry);
+    Scenario scenario;
+    try {
+        scenario = load_scenario(options.file, settings, options.sets, firmware_dir());
+    } catch (const config::Error& e) {
+        print_error(e.what());
+        return BadInput;
+    }
+    if (options.seed >= 0) scenario.seed = static_cast<std::uint64_t>(options.seed);
+    if (options.show_config) {
+        show_config(scenario, settings);
+        return Pass;
+    }
+    if (options.quiet) log::set_level(log::Level::Warning);
+
+    RunControl control;
+    std::unique_ptr<Soc> soc;
+    try {
+        soc = std::make_unique<Soc>("soc", settings, control);
+        soc->load_firmware(scenario.firmware_path);
+    } catch (const InputError& e) {
+        print_error(e.what());
+        return BadInput;
+    } catch (const config::Error& e) {
+        print_error(e.what());
+        return BadInput;
+    }
+
+    std::unique_ptr<GdbServer> gdb;
+    if (options.gdb_port > 0) {
+        try {
+            gdb = std::make_unique<GdbServer>(options.gdb_port, soc->cpu);
+            gdb->wait_for_client();
+        } catch (const std::exception& e) {
+            print_error(std::string("gdb: ") + e.what());
+            return BadInput;
+        }
+        soc->cpu.attach_debugger(gdb.get());
+    }
+
+    const auto wall_start = std::chrono::steady_clock::now();
+    auto wall_seconds = [&] {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    };
+    const sc_core::sc_time limit = sc_core::sc_time::from_value(static_cast<sc_dt::uint64>(scenario.time_limit_ps));
+    Progress progress(!options.quiet && isatty(STDERR_FILENO));
+    try {
+        // Run in slices of 1/100 of the limit only to redraw the progress line; the slicing does not
+        // change what is simulated.
+        const sc_core::sc_time slice = limit / 100;
+        while (!control.stopped() && sc_core::sc_time_stamp() < limit) {
+            const sc_core::sc_time left = limit - sc_core::sc_time_stamp();
+            sc_core::sc_start(isatty(STDERR_FILENO) && !options.quiet && left > slice ? slice : left);
+            progress.show(sc_core::sc_time_stamp().to_seconds(), wall_seconds());
+            if (sc_core::sc_get_status() != sc_core::SC_PAUSED) break;
+        }
+    } catch (const std::exception& e) {
+        control.fail(StopKind::Error, e.what());
+    }
+    progress.clear();
+    if (!control.stopped())
+        control.fail(StopKind::TimeLimit, "time limit of " + config::format_time_ps(scenario.time_limit_ps) +
+                                              " reached");
+    if (gdb) gdb->finished(control.kind() == StopKind::FirmwareExit ? control.exit_code() : -1);
+    const double wall = wall_seconds();
+    const double simulated = sc_core::sc_time_stamp().to_seconds();
+
+    nlohmann::ordered_json metrics = soc->metrics();
+    metrics["run"] = {{"stop", stop_kind_name(control.kind())},
+                      {"exit_code", control.exit_code()},
+                      {"simulated_time_s", simulated},
+                      {"message", control.message()}};
+
+    nlohmann::ordered_json expectations = nlohmann::ordered_json::array();
+    int failed = 0;
+    for (const Expectation& e : scenario.expect) {
+        nlohmann::ordered_json value;
+        const bool pass = evaluate(e, metrics, value);
+        failed += pass ? 0 : 1;
+        expectations.push_back({{"expectation", describe(e)},
+                                {"where", e.origin.where()},
+                                {"value", value},
+                                {"verdict", pass ? "pass" : "fail"}});
+    }
+    const bool sim_error = control.kind() != StopKind::FirmwareExit;
+    const int code = sim_error ? SimulationError : failed ? ExpectationFailed : Pass;
+
+    const std::uint64_t instructions = metrics["cpu"].value("instructions", std::uint64_t{0});
+    nlohmann::ordered_json report;
+    report["scenario"] = {{"name", scenario.name},
+                          {"file", scenario.file},
+                          {"description", scenario.description},
+                          {"seed", scenario.seed},
+                          {"firmware", scenario.firmware},
+                          {"time_limit", config::format_time_ps(scenario.time_limit_ps)}};
+    report["config"] = config_json(settings);
+    report["metrics"] = metrics;
+    report["expectations"] = expectations;
+    report["verdict"] = code == Pass ? "pass" : code == ExpectationFailed ? "fail" : "error";
+    report["exit_code"] = code;
+    // Host figures vary from run to run; everything above this section is a function of the
+    // scenario and seed alone.
+    report["host"] = {{"wall_time_s", wall},
+                      {"speed_ratio", wall > 0 ? simulated / wall : 0.0},
+                      {"mips", wall > 0 ? static_cast<double>(instructions) / wall / 1e6 : 0.0}};
+
+    const fs::path out = options.out_dir.empty() ? fs::path("out") / scenario.name : fs::path(options.out_dir);
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    std::ofstream file(out / "report.json");
+    if (!file) {
+        print_error("cannot write " + (out / "report.json").string());
+        return BadInput;
+    }
+    file << report.dump(2) << "\n";
+
+    std::fflush(stdout);
+    if (!options.quiet)
+        for (const auto& e : expectations)
+            std::printf("  %s  %s (value: %s)\n", e["verdict"] == "pass" ? "PASS" : "FAIL",
+                        e["expectation"].get<std::string>().c_str(), e["value"].dump().c_str());
+    std::string ending = control.kind() == StopKind::FirmwareExit
+                             ? fmt::format("firmware exit {}", control.exit_code())
+                             : fmt::format("{}: {}", stop_kind_name(control.kind()), control.message());
+    std::printf("robot-vp: %s: %s after %.6f s simulated (%.2f s wall, %.1f MIPS); %zu/%zu expectations hold; "
+                "report %s\n",
+                scenario.name.c_str(), ending.c_str(), simulated, wall,
+                wall > 0 ? static_cast<double>(instructions) / wall / 1e6 : 0.0, expectations.size() - failed,
+                expectations.size(), (out / "report.json").string().c_str());
+    std::fflush(stdout);
+    return code;
+}
+
+int check(const std::vector<std::string>& files) {
+    const config::Registry registry = platform_registry();
+    int bad = 0;
+    for (const auto& f : files) {
+        config::Settings settings(registry);
+        try {
+            const Scenario s = load_scenario(f, settings, {}, firmware_dir());
+            std::printf("%s: ok (%s, %zu expectations)\n", f.c_str(), s.name.c_str(), s.expect.size());
+        } catch (const config::Error& e) {
+            print_error(e.what());
+            ++bad;
+        }
+    }
+    return bad ? BadInput : Pass;
+}
+
+int list(const std::string& model) {
+    const config::Registry registry = platform_registry();
+    if (!model.empty() && !registry.model(model)) {
+        std::string allowed;
+        for (const auto& n : config::nearest(model, registry.model_names())) allowed += (allowed.empty() ? "" : ", ") + n;
+        print_error("unknown model '" + model + "'; allowed: " + allowed);
+        return BadInput;
+    }
+    for (const auto& m : registry.models()) {
+        if (!model.empty() && m.name != model) continue;
+        std::printf("%s: %s\n", m.name.c_str(), m.doc.c_str());
+        for (const auto& k : m.keys) {
+            std::string range;
+            if (k.kind == config::Kind::Choice) {
+                for (const auto& c : k.choices) range += (range.empty() ? "" : " | ") + c;
+            } else if (!k.min_text.empty() || !k.max_text.empty()) {
+                range = (k.min_text.empty() ? "-inf" : k.min_text) + " .. " + (k.max_text.empty() ? "+inf" : k.max_text);
+            }
+            std::printf("  %s.%s  %s%s%s  default %s%s\n      %s\n", m.name.c_str(), k.name.c_str(),
+                        config::kind_name(k.kind), *config::unit_hint(k.kind) ? " [" : "",
+                        *config::unit_hint(k.kind) ? (std::string(config::unit_hint(k.kind)) + "]").c_str() : "",
+                        k.required ? "(required)" : ("'" + k.default_text + "'").c_str(),
+                        range.empty() ? "" : ("  range " + range).c_str(), k.doc.c_str());
+        }
+    }
+    return Pass;
+}
+
+}  // namespace rvp::cli

@@ -1,0 +1,29 @@
+// The robot-vp subcommands; each returns the process exit code (see --help).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rvp::cli {
+
+enum ExitCode { Pass = 0, ExpectationFailed = 1, BadInput = 2, SimulationError = 3 };
+
+struct RunOptions {
+    std::string file;
+    std::vector<std::string> sets;
+    std::int64_t seed = -1;  // < 0: the scenario's seed
+    std::string out_dir;
+    int gdb_port = 0;        // 0: no debugger
+    bool quiet = false;
+    bool show_config = false;
+};
+
+int run(const RunOptions& options);
+int check(const std::vector<std::string>& files);
+int list(const std::string& model);
+
+// Where program names in `firmware:` are looked up: $ROBOT_VP_FIRMWARE_DIR, else the build tree's.
+std::string firmware_dir();
+
+}  // namespace rvp::cli

@@ -1,0 +1,68 @@
+// robot-vp: the command line of the virtual prototype.
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <systemc>
+
+#include "vp/cli/commands.h"
+
+namespace {
+
+const char* exit_codes =
+    "Exit codes:\n"
+    "  0  the run ended and all expectations hold (check/list: input is valid)\n"
+    "  1  an expectation failed\n"
+    "  2  bad input: scenario, option, ELF, image or trace file (the message names file and line)\n"
+    "  3  simulation error: unhandled firmware trap, fatal bus error, time limit reached\n";
+
+}  // namespace
+
+int sc_main(int argc, char* argv[]) {
+    // Deterministic, quiet output: no SystemC banner on stdout.
+    setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 1);
+
+    CLI::App app{"robot-vp: a SystemC/TLM-2.0 virtual prototype of the stereo-vision SLAM robot SoC"};
+    app.footer(exit_codes);
+    app.require_subcommand(1);
+
+    rvp::cli::RunOptions run;
+    auto* run_cmd = app.add_subcommand("run", "Run a scenario file and write DIR/report.json");
+    run_cmd->add_option("file", run.file, "Scenario file (YAML)")->required();
+    run_cmd->add_option("--set", run.sets, "Override a key: MODEL.KEY=VALUE (or seed=, time_limit=, firmware=)")
+        ->expected(1)
+        ->take_all();
+    run_cmd->add_option("--seed", run.seed, "Override the scenario's seed")->check(CLI::NonNegativeNumber);
+    run_cmd->add_option("--out", run.out_dir, "Output directory (default out/<scenario name>)");
+    run_cmd->add_option("--gdb", run.gdb_port, "Wait for gdb on TCP 127.0.0.1:PORT before running");
+    run_cmd->add_flag("--quiet", run.quiet, "No progress line, no console echo, one summary line");
+    run_cmd->add_flag("--show-config", run.show_config,
+                      "Print the effective configuration (defaults, file, --set) and exit");
+
+    std::vector<std::string> check_files;
+    auto* check_cmd = app.add_subcommand("check", "Validate scenario files without running them");
+    check_cmd->add_option("files", check_files, "Scenario files")->required();
+
+    std::string list_model;
+    auto* list_cmd = app.add_subcommand("list", "List every configurable key (type, unit, default, range, doc)");
+    list_cmd->add_option("model", list_model, "Only this model's keys");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return 2;
+    }
+
+    if (*run_cmd) return rvp::cli::run(run);
+    if (*check_cmd) return rvp::cli::check(check_files);
+    if (*list_cmd) return rvp::cli::list(list_model);
+    return 2;
+}

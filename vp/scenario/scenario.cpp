@@ -1,0 +1,284 @@
+#include "vp/scenario/scenario.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace rvp {
+
+namespace fs = std::filesystem;
+using config::Error;
+using config::Origin;
+
+const char* op_name(Expectation::Op op) {
+    switch (op) {
+    case Expectation::Op::Contains: return "contains";
+    case Expectation::Op::Equals: return "equals";
+    case Expectation::Op::Below: return "below";
+    case Expectation::Op::Above: return "above";
+    case Expectation::Op::Within: return "within";
+    }
+    return "?";
+}
+
+const std::vector<std::string>& scenario_keys() {
+    static const std::vector<std::string> keys = {"name",       "description", "seed", "firmware",
+                                                  "time_limit", "expect"};
+    return keys;
+}
+
+namespace {
+
+std::string joined(const std::vector<std::string>& names) {
+    std::string out;
+    for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+    return out;
+}
+
+Origin origin_of(const std::string& file, const YAML::Node& node) {
+    const YAML::Mark m = node.Mark();
+    return Origin{file, m.line + 1, m.column + 1};
+}
+
+std::string scalar(const std::string& file, const YAML::Node& node, const std::string& what) {
+    if (!node.IsScalar())
+        throw Error(origin_of(file, node), what + " must be a single value, not a " +
+                                               (node.IsMap() ? "mapping" : node.IsSequence() ? "list" : "null"));
+    return node.Scalar();
+}
+
+// A number written with or without a unit, in SI base units (s, Hz, bytes).
+double quantity(const std::string& text) {
+    try {
+        std::size_t used = 0;
+        const double v = std::stod(text, &used);
+        if (used == text.size()) return v;
+    } catch (const std::exception&) {
+    }
+    try { return static_cast<double>(config::parse_time_ps(text)) * 1e-12; } catch (...) {}
+    try { return config::parse_frequency_hz(text); } catch (...) {}
+    try { return static_cast<double>(config::parse_size_bytes(text)); } catch (...) {}
+    throw std::invalid_argument("'" + text + "' is not a number or a quantity with a unit");
+}
+
+std::uint64_t parse_seed(const std::string& text, const Origin& origin) {
+    try {
+        std::size_t used = 0;
+        const unsigned long long v = std::stoull(text, &used, 0);
+        if (used == text.size() && text[0] != '-') return v;
+    } catch (const std::exception&) {
+    }
+    throw Error(origin, "seed must be a non-negative integer, not '" + text + "'");
+}
+
+std::int64_t parse_limit(const std::string& text, const Origin& origin) {
+    std::int64_t ps = 0;
+    try {
+        ps = config::parse_time_ps(text);
+    } catch (const std::invalid_argument& e) {
+        throw Error(origin, std::string("bad time_limit: ") + e.what());
+    }
+    if (ps <= 0) throw Error(origin, "time_limit must be positive");
+    return ps;
+}
+
+Expectation parse_expectation(const std::string& file, const YAML::Node& node) {
+    const Origin origin = origin_of(file, node);
+    if (!node.IsMap())
+        throw Error(origin, "an expectation is a mapping: {metric: NAME, <op>: VALUE} with <op> one of "
+                            "contains, equals, below, above, within");
+    Expectation e;
+    e.origin = origin;
+    static const std::vector<std::string> allowed = {"metric", "contains", "equals", "below", "above",
+                                                     "within"};
+    int ops = 0;
+    for (const auto& kv : node) {
+        const std::string key = kv.first.as<std::string>();
+        const Origin at = origin_of(file, kv.first);
+        if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+            throw Error(at, "unknown key '" + key + "' in expectation; allowed: " +
+                                joined(config::nearest(key, allowed)));
+        if (key == "metric") {
+            e.metric = scalar(file, kv.second, "metric");
+            continue;
+        }
+        ++ops;
+        const Origin value_at = origin_of(file, kv.second);
+        try {
+            if (key == "within") {
+                if (!kv.second.IsSequence() || kv.second.size() != 2)
+                    throw Error(value_at, "within takes a list of two bounds: [LOW, HIGH]");
+                e.op = Expectation::Op::Within;
+                e.low = quantity(scalar(file, kv.second[0], "bound"));
+                e.high = quantity(scalar(file, kv.second[1], "bound"));
+                if (e.low > e.high) throw Error(value_at, "within: LOW is greater than HIGH");
+            } else {
+                const std::string text = scalar(file, kv.second, key);
+                if (key == "contains") {
+                    e.op = Expectation::Op::Contains;
+                    e.text = text;
+                } else if (key == "equals") {
+                    e.op = Expectation::Op::Equals;
+                    e.text = text;
+                    try {
+                        e.number = quantity(text);
+                        e.numeric = true;
+                    } catch (const std::invalid_argument&) {
+                    }
+                } else {
+                    e.op = key == "below" ? Expectation::Op::Below : Expectation::Op::Above;
+                    e.number = quantity(text);
+                }
+            }
+        } catch (const std::invalid_argument& x) {
+            throw Error(value_at, std::string("bad value for '") + key + "': " + x.what());
+        }
+    }
+    if (e.metric.empty()) throw Error(origin, "expectation without 'metric: NAME'");
+    if (ops != 1)
+        throw Error(origin, "an expectation needs exactly one of: contains, equals, below, above, within");
+    return e;
+}
+
+std::string resolve_firmware(const std::string& value, const std::string& directory,
+                             const std::string& firmware_dir, const Origin& origin) {
+    const bool is_path = value.find('/') != std::string::npos ||
+                         (value.size() > 4 && value.compare(value.size() - 4, 4, ".elf") == 0);
+    fs::path p = is_path ? fs::path(directory) / value : fs::path(firmware_dir) / (value + ".elf");
+    if (is_path && fs::path(value).is_absolute()) p = value;
+    if (!fs::exists(p))
+        throw Error(origin, "firmware '" + value + "' not found (looked for " + p.string() + ")" +
+                                (is_path ? "" : "; is the firmware built?"));
+    return p.lexically_normal().string();
+}
+
+void apply_override(Scenario& s, config::Settings& settings, const std::string& item,
+                    const std::string& firmware_dir) {
+    const Origin origin{"--set " + item, 0, 0};
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0)
+        throw Error(origin, "expected KEY=VALUE (e.g. cpu.quantum=2us)");
+    const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+    const auto dot = key.find('.');
+    if (dot == std::string::npos) {
+        if (key == "seed") s.seed = parse_seed(value, origin);
+        else if (key == "time_limit") s.time_limit_ps = parse_limit(value, origin);
+        else if (key == "firmware") {
+            s.firmware = value;
+            s.firmware_path = resolve_firmware(value, s.directory, firmware_dir, origin);
+        } else
+            throw Error(origin, "unknown key '" + key + "'; allowed: seed, time_limit, firmware, or "
+                                "MODEL.KEY with MODEL one of " +
+                                    joined(settings.registry().model_names()));
+        return;
+    }
+    settings.set(key.substr(0, dot), key.substr(dot + 1), value, origin);
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path, config::Settings& settings,
+                       const std::vector<std::string>& overrides, const std::string& firmware_dir) {
+    Scenario s;
+    s.file = path;
+    s.directory = fs::path(path).parent_path().string();
+    if (s.directory.empty()) s.directory = ".";
+    {
+        std::ifstream probe(path);
+        if (!probe) throw Error(Origin{path, 0, 0}, "cannot open scenario file");
+    }
+    try {
+        s.root = YAML::LoadFile(path);
+    } catch (const YAML::ParserException& e) {
+        throw Error(Origin{path, e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg);
+    } catch (const YAML::Exception& e) {
+        throw Error(Origin{path, 0, 0}, std::string("cannot read YAML: ") + e.what());
+    }
+    if (!s.root.IsMap())
+        throw Error(origin_of(path, s.root), "a scenario is a mapping of keys (name, firmware, ...)");
+
+    std::vector<std::string> allowed = scenario_keys();
+    for (const auto& m : settings.registry().model_names()) allowed.push_back(m);
+
+    bool has_name = false, has_firmware = false;
+    s.time_limit_ps = 1000000000000LL;  // 1 s of simulated time unless the scenario says otherwise
+    for (const auto& kv : s.root) {
+        const std::string key = kv.first.as<std::string>();
+        const Origin at = origin_of(path, kv.first);
+        const YAML::Node& v = kv.second;
+        if (key == "name") {
+            s.name = scalar(path, v, "name");
+            has_name = true;
+        } else if (key == "description") {
+            s.description = scalar(path, v, "description");
+        } else if (key == "seed") {
+            s.seed = parse_seed(scalar(path, v, "seed"), origin_of(path, v));
+        } else if (key == "time_limit") {
+            s.time_limit_ps = parse_limit(scalar(path, v, "time_limit"), origin_of(path, v));
+        } else if (key == "firmware") {
+            s.firmware = scalar(path, v, "firmware");
+            s.firmware_path = resolve_firmware(s.firmware, s.directory, firmware_dir, origin_of(path, v));
+            has_firmware = true;
+        } else if (key == "expect") {
+            if (!v.IsSequence()) throw Error(origin_of(path, v), "expect is a list of expectations");
+            for (const auto& item : v) s.expect.push_back(parse_expectation(path, item));
+        } else if (settings.registry().model(key)) {
+            if (v.IsNull()) continue;
+            if (!v.IsMap())
+                throw Error(origin_of(path, v), "'" + key + "' takes a mapping of its keys (see robot-vp list " +
+                                                    key + ")");
+            for (const auto& entry : v) {
+                const std::string name = entry.first.as<std::string>();
+                settings.set(key, name, scalar(path, entry.second, key + "." + name),
+                             origin_of(path, entry.second.IsNull() ? entry.first : entry.second));
+            }
+        } else {
+            throw Error(at, "unknown key '" + key + "'; allowed: " + joined(config::nearest(key, allowed)));
+        }
+    }
+    if (!has_name) throw Error(Origin{path, 1, 1}, "missing required key 'name'");
+    if (!has_firmware) throw Error(Origin{path, 1, 1}, "missing required key 'firmware'");
+    for (const auto& item : overrides) apply_override(s, settings, item, firmware_dir);
+    return s;
+}
+
+bool evaluate(const Expectation& e, const nlohmann::ordered_json& metrics, nlohmann::ordered_json& value) {
+    // Walk "a.b.c" through nested objects.
+    const nlohmann::ordered_json* node = &metrics;
+    std::size_t start = 0;
+    while (node && start <= e.metric.size()) {
+        const std::size_t dot = e.metric.find('.', start);
+        const std::string part = e.metric.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        if (!node->is_object() || !node->contains(part)) {
+            node = nullptr;
+            break;
+        }
+        node = &(*node)[part];
+        if (dot == std::string::npos) break;
+        start = dot + 1;
+    }
+    if (!node) {
+        value = nullptr;
+        return false;
+    }
+    value = *node;
+    using Op = Expectation::Op;
+    if (e.op == Op::Contains) return node->is_string() && node->get<std::string>().find(e.text) != std::string::npos;
+    if (e.op == Op::Equals && !(e.numeric && node->is_number())) {
+        if (node->is_string()) return node->get<std::string>() == e.text;
+        if (node->is_boolean()) return (node->get<bool>() ? "true" : "false") == e.text;
+        return false;
+    }
+    if (!node->is_number()) return false;
+    const double x = node->get<double>();
+    switch (e.op) {
+    case Op::Equals: return x == e.number;
+    case Op::Below: return x < e.number;
+    case Op::Above: return x > e.number;
+    case Op::Within: return x >= e.low && x <= e.high;
+    default: return false;
+    }
+}
+
+}  // namespace rvp

@@ -1,0 +1,56 @@
+// Scenario files: one YAML file says the platform settings (one mapping per model, keys as the
+// models declare them), the firmware, the time limit, the seed and what must hold (`expect:`).
+// Every user error is a config::Error with FILE:LINE:COL and what is allowed.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "vp/config/config.h"
+
+namespace rvp {
+
+struct Expectation {
+    enum class Op { Contains, Equals, Below, Above, Within };
+    std::string metric;        // "<model>.<metric>" or "run.<field>", a path into report metrics
+    Op op = Op::Equals;
+    std::string text;          // Contains / Equals on strings
+    double number = 0;         // Equals / Below / Above (in the metric's SI base unit)
+    double low = 0, high = 0;  // Within, inclusive
+    bool numeric = false;      // Equals compares numbers (else text)
+    config::Origin origin;
+};
+
+const char* op_name(Expectation::Op op);
+
+struct Scenario {
+    std::string file;           // as given on the command line
+    std::string directory;      // the scenario file's directory (relative paths resolve from it)
+    std::string name;
+    std::string description;
+    std::uint64_t seed = 1;
+    std::string firmware;       // as written (a program name or a path)
+    std::string firmware_path;  // resolved ELF path
+    std::int64_t time_limit_ps = 0;
+    std::vector<Expectation> expect;
+    YAML::Node root;            // the whole document, for sections read by other parts (world, ...)
+};
+
+// Top-level keys that are not model names.
+const std::vector<std::string>& scenario_keys();
+
+// Parses the file, applies it to `settings`, then applies `overrides` ("key=value", as --set gives
+// them; a key is "model.key" or one of seed, time_limit, firmware). `firmware_dir` is where
+// program names (no '/' and no ".elf") are found.
+Scenario load_scenario(const std::string& path, config::Settings& settings,
+                       const std::vector<std::string>& overrides, const std::string& firmware_dir);
+
+// Evaluates one expectation on the report's metrics; `value` receives the metric's value (null if
+// the metric does not exist, which fails the expectation).
+bool evaluate(const Expectation& e, const nlohmann::ordered_json& metrics, nlohmann::ordered_json& value);
+
+}  // namespace rvp
