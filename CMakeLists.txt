@@ -62,7 +62,7 @@ function(rvp_add_gtest name)
   target_compile_definitions(${name} PRIVATE
     RVP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RVP_BINARY_DIR="${CMAKE_BINARY_DIR}"
     RVP_SHARED_DATA="${RVP_SHARED_DATA}" RVP_FIRMWARE_DIR="${RVP_FIRMWARE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS unit)
 endfunction()
 
 add_subdirectory(vp/config)

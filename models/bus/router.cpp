@@ -69,16 +69,6 @@ unsigned Router::transport_dbg(int, tlm::tlm_generic_payload& trans) {
     return n;
 }
 
-unsigned Router::debug_access(tlm::tlm_command command, std::uint64_t address, std::uint8_t* data,
-                              unsigned length) {
-    tlm::tlm_generic_payload trans;
-    trans.set_command(command);
-    trans.set_address(address);
-    trans.set_data_ptr(data);
-    trans.set_data_length(length);
-    return transport_dbg(0, trans);
-}
-
 void Router::invalidate_direct_mem_ptr(int id, sc_dt::uint64 start, sc_dt::uint64 end) {
     for (const auto& r : regions_) {
         if (r.target != static_cast<unsigned>(id)) continue;

@@ -36,9 +36,6 @@ public:
     void map(const std::string& name, std::uint64_t base, std::uint64_t size, unsigned target);
     const std::vector<Region>& regions() const { return regions_; }
     const Region* decode(std::uint64_t address, std::uint64_t length) const;
-    // Side-effect-free access for loaders and debuggers; returns the bytes transferred.
-    unsigned debug_access(tlm::tlm_command command, std::uint64_t address, std::uint8_t* data,
-                          unsigned length);
 
     nlohmann::ordered_json metrics() const;
 

@@ -51,9 +51,14 @@ void Plic::set_source(unsigned id, bool level) {
     if (id == 0 || id > sources) return;
     const bool rising = level && !level_[id];
     level_[id] = level;
-    if (rising && !(in_service_ & (1u << id))) {
-        pending_ |= 1u << id;
+    if (rising) {
         ++requests_[id];
+        // An edge during service is remembered and becomes pending at completion, so a pulse
+        // never gets lost while its handler still runs.
+        if (in_service_ & (1u << id))
+            edge_during_service_ |= 1u << id;
+        else
+            pending_ |= 1u << id;
     }
     update();
 }
@@ -79,10 +84,8 @@ std::uint32_t Plic::claim() {
 void Plic::complete(std::uint32_t id) {
     if (id == 0 || id > sources || !(in_service_ & (1u << id))) return;
     in_service_ &= ~(1u << id);
-    if (level_[id]) {
-        pending_ |= 1u << id;
-        ++requests_[id];
-    }
+    if (level_[id] || (edge_during_service_ & (1u << id))) pending_ |= 1u << id;
+    edge_during_service_ &= ~(1u << id);
     update();
 }
 

@@ -42,7 +42,7 @@ private:
     void update();
 
     std::array<bool, sources + 1> level_{};
-    std::uint32_t pending_ = 0, in_service_ = 0;
+    std::uint32_t pending_ = 0, in_service_ = 0, edge_during_service_ = 0;
     std::array<std::uint64_t, sources + 1> requests_{};
     bool meip_ = false;
 };

@@ -64,7 +64,24 @@ TEST(Plic, PulsesLatchAndLevelsRetriggerAfterComplete) {
     EXPECT_FALSE(b.meip);
     b.probe.write32(Plic::CLAIM, 1);
     EXPECT_TRUE(b.meip);  // still high after complete: pending again
-    EXPECT_EQ(b.plic.metrics()["requests"]["1"], 3);
+    EXPECT_EQ(b.plic.metrics()["requests"]["1"], 2);
+}
+
+TEST(Plic, APulseDuringServiceBecomesPendingAtCompletion) {
+    PlicBench b;
+    b.probe.write32(Plic::PRIORITY1, 1);
+    b.probe.write32(Plic::ENABLE, 0b10);
+    b.plic.set_source(1, true);
+    b.plic.set_source(1, false);
+    EXPECT_EQ(b.probe.read32(Plic::CLAIM), 1u);
+    b.plic.set_source(1, true);  // the device pulses again while its handler runs
+    b.plic.set_source(1, false);
+    EXPECT_FALSE(b.meip);
+    b.probe.write32(Plic::CLAIM, 1);
+    EXPECT_TRUE(b.meip);
+    EXPECT_EQ(b.probe.read32(Plic::CLAIM), 1u);
+    b.probe.write32(Plic::CLAIM, 1);
+    EXPECT_FALSE(b.meip);  // only one edge was kept
 }
 
 TEST(Plic, PendingIsReadOnlyAndRegistersAreMaskedToTheirWidth) {

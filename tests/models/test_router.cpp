@@ -78,7 +78,7 @@ TEST(Router, TranslatesDmiRangesAndInvalidationsToGlobalAddresses) {
     EXPECT_EQ(init.invalidated_end, 0x40000FFFu);
 }
 
-TEST(Router, DebugAccessReachesTargetsWithoutSideEffectsOnCounters) {
+TEST(Router, DebugTransportReachesTargetsWithoutCountingAsBusTraffic) {
     Router bus("bus");
     Memory mem("mem", 0x100, sc_core::SC_ZERO_TIME, sc_core::SC_ZERO_TIME);
     test::BusProbe probe;
@@ -87,8 +87,15 @@ TEST(Router, DebugAccessReachesTargetsWithoutSideEffectsOnCounters) {
     bus.map("mem", 0x100, 0x100, 0);
     sc_core::sc_start(sc_core::SC_ZERO_TIME);
     std::uint8_t bytes[4] = {1, 2, 3, 4};
-    EXPECT_EQ(bus.debug_access(tlm::TLM_WRITE_COMMAND, 0x1FC, bytes, 4), 4u);
-    EXPECT_EQ(bus.debug_access(tlm::TLM_WRITE_COMMAND, 0x300, bytes, 4), 0u);
+    tlm::tlm_generic_payload trans;
+    trans.set_command(tlm::TLM_WRITE_COMMAND);
+    trans.set_address(0x1FC);
+    trans.set_data_ptr(bytes);
+    trans.set_data_length(4);
+    EXPECT_EQ(probe.socket->transport_dbg(trans), 4u);
+    trans.set_address(0x300);
+    EXPECT_EQ(probe.socket->transport_dbg(trans), 0u);
     EXPECT_EQ(mem.data()[0xFF], 4);
     EXPECT_EQ(mem.metrics()["writes"], 0);
+    EXPECT_EQ(bus.metrics()["transactions"], 0);
 }

@@ -92,10 +92,8 @@ private:
 };
 
 std::string describe(const Expectation& e) {
-    std::string what = e.metric + " " + op_name(e.op) + " ";
-    if (e.op == Expectation::Op::Within) return what + fmt::format("[{}, {}]", e.low, e.high);
-    if (e.op == Expectation::Op::Contains || !e.numeric) return what + "\"" + e.text + "\"";
-    return what + fmt::format("{}", e.number);
+    const bool quoted = e.op == Expectation::Op::Contains || (e.op == Expectation::Op::Equals && !e.numeric);
+    return e.metric + " " + op_name(e.op) + " " + (quoted ? "\"" + e.text + "\"" : e.text);
 }
 
 }  // namespace
@@ -171,7 +169,9 @@ int run(const RunOptions& options) {
 
     nlohmann::ordered_json metrics = soc->metrics();
     metrics["run"] = {{"stop", stop_kind_name(control.kind())},
-                      {"exit_code", control.exit_code()},
+                      {"exit_code", control.kind() == StopKind::FirmwareExit
+                                        ? nlohmann::ordered_json(control.exit_code())
+                                        : nlohmann::ordered_json(nullptr)},
                       {"simulated_time_s", simulated},
                       {"message", control.message()}};
 

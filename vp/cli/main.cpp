@@ -21,9 +21,16 @@ const char* exit_codes =
 
 }  // namespace
 
-int sc_main(int argc, char* argv[]) {
-    // Deterministic, quiet output: no SystemC banner on stdout.
+// Our own main() (it takes precedence over libsystemc's) so the SystemC banner can be switched off
+// before the kernel prints it; then SystemC runs sc_main as usual.
+int main(int argc, char* argv[]) {
     setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 1);
+    return sc_core::sc_elab_and_sim(argc, argv);
+}
+
+int sc_main(int argc, char* argv[]) {
+    // sc_stop() is how every run ends; its "stopped by user" note is noise.
+    sc_core::sc_report_handler::set_actions("/OSCI/SystemC", sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
 
     CLI::App app{"robot-vp: a SystemC/TLM-2.0 virtual prototype of the stereo-vision SLAM robot SoC"};
     app.footer(exit_codes);
@@ -37,7 +44,8 @@ int sc_main(int argc, char* argv[]) {
         ->take_all();
     run_cmd->add_option("--seed", run.seed, "Override the scenario's seed")->check(CLI::NonNegativeNumber);
     run_cmd->add_option("--out", run.out_dir, "Output directory (default out/<scenario name>)");
-    run_cmd->add_option("--gdb", run.gdb_port, "Wait for gdb on TCP 127.0.0.1:PORT before running");
+    run_cmd->add_option("--gdb", run.gdb_port, "Wait for gdb on TCP 127.0.0.1:PORT before running")
+        ->check(CLI::Range(1, 65535));
     run_cmd->add_flag("--quiet", run.quiet, "No progress line, no console echo, one summary line");
     run_cmd->add_flag("--show-config", run.show_config,
                       "Print the effective configuration (defaults, file, --set) and exit");

@@ -139,7 +139,7 @@ Value parse_unbounded(const KeySpec& spec, const std::string& text) {
     case Kind::Integer: return parse_integer(text);
     case Kind::Real: return parse_real(text);
     case Kind::Boolean: return parse_boolean(text);
-    case Kind::String: return trim(text);
+    case Kind::String: return text;  // verbatim: leading or trailing blanks and newlines can matter
     case Kind::Choice: {
         const std::string t = trim(text);
         if (std::find(spec.choices.begin(), spec.choices.end(), t) != spec.choices.end()) return t;

@@ -1,5 +1,7 @@
 #include "vp/platform/soc.h"
 
+#include <cstring>
+
 #include "cpu/elf_loader.h"
 #include "vp/platform/address_map.h"
 
@@ -55,9 +57,37 @@ Soc::Soc(sc_core::sc_module_name name, const config::Settings& settings, RunCont
     uart.irq = [this](bool level) { plic.set_source(region("uart").irq, level); };
 }
 
+namespace {
+// The loader's view of the platform: the address map decodes, and only memories take ELF bytes
+// (a segment aimed at a device window or at no region at all is refused). Works before elaboration
+// ends, when the router's sockets cannot be used yet.
+struct LoadPort : tlm::tlm_fw_transport_if<> {
+    const Router& bus;
+    Memory& bram;
+    Memory& ddr2;
+    LoadPort(const Router& r, Memory& b, Memory& d) : bus(r), bram(b), ddr2(d) {}
+    void b_transport(tlm::tlm_generic_payload& t, sc_core::sc_time&) override {
+        t.set_response_status(tlm::TLM_COMMAND_ERROR_RESPONSE);
+    }
+    tlm::tlm_sync_enum nb_transport_fw(tlm::tlm_generic_payload&, tlm::tlm_phase&, sc_core::sc_time&) override {
+        return tlm::TLM_COMPLETED;
+    }
+    bool get_direct_mem_ptr(tlm::tlm_generic_payload&, tlm::tlm_dmi&) override { return false; }
+    unsigned transport_dbg(tlm::tlm_generic_payload& t) override {
+        const Router::Region* r = bus.decode(t.get_address(), t.get_data_length());
+        Memory* memory = !r ? nullptr : r->name == "bram" ? &bram : r->name == "ddr2" ? &ddr2 : nullptr;
+        if (!memory || !t.is_write()) return 0;
+        std::memcpy(memory->data() + (t.get_address() - r->base), t.get_data_ptr(), t.get_data_length());
+        return t.get_data_length();
+    }
+};
+}  // namespace
+
 void Soc::load_firmware(const std::string& path) {
     const ElfImage image = read_elf(path);
-    load_elf(image, *bus.initiators.get_base_interface(0)... );
+    LoadPort port(bus, bram, ddr2);
+    load_elf(image, port);
+    cpu.reset(image.entry);
 }
 
 nlohmann::ordered_json Soc::metrics() const {

@@ -110,8 +110,11 @@ Expectation parse_expectation(const std::string& file, const YAML::Node& node) {
                 if (!kv.second.IsSequence() || kv.second.size() != 2)
                     throw Error(value_at, "within takes a list of two bounds: [LOW, HIGH]");
                 e.op = Expectation::Op::Within;
-                e.low = quantity(scalar(file, kv.second[0], "bound"));
-                e.high = quantity(scalar(file, kv.second[1], "bound"));
+                const std::string low = scalar(file, kv.second[0], "bound");
+                const std::string high = scalar(file, kv.second[1], "bound");
+                e.text = "[" + low + ", " + high + "]";
+                e.low = quantity(low);
+                e.high = quantity(high);
                 if (e.low > e.high) throw Error(value_at, "within: LOW is greater than HIGH");
             } else {
                 const std::string text = scalar(file, kv.second, key);
@@ -128,6 +131,7 @@ Expectation parse_expectation(const std::string& file, const YAML::Node& node) {
                     }
                 } else {
                     e.op = key == "below" ? Expectation::Op::Below : Expectation::Op::Above;
+                    e.text = text;
                     e.number = quantity(text);
                 }
             }

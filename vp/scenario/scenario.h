@@ -18,7 +18,7 @@ struct Expectation {
     enum class Op { Contains, Equals, Below, Above, Within };
     std::string metric;        // "<model>.<metric>" or "run.<field>", a path into report metrics
     Op op = Op::Equals;
-    std::string text;          // Contains / Equals on strings
+    std::string text;          // the expected value as written (the operand of Contains / text Equals)
     double number = 0;         // Equals / Below / Above (in the metric's SI base unit)
     double low = 0, high = 0;  // Within, inclusive
     bool numeric = false;      // Equals compares numbers (else text)

@@ -1,0 +1,74 @@
+# The cross-compiled firmware project (RV32IMFC, picolibc). Built from firmware/CMakeLists.txt as an
+# ExternalProject with firmware/toolchain-rv32.cmake; not meant to be configured by hand, but it can
+# be (pass the same -D variables as firmware/CMakeLists.txt does).
+cmake_minimum_required(VERSION 3.25)
+project(rvp_firmware LANGUAGES C ASM)
+
+foreach(required RVP_GENERATED_DIR RVP_FIRMWARE_DIR RVP_CLINT_HZ)
+  if(NOT DEFINED ${required})
+    message(FATAL_ERROR "firmware/cross needs -D${required}=... (set by firmware/CMakeLists.txt)")
+  endif()
+endforeach()
+option(RVP_WERROR "Treat compiler warnings as errors" OFF)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS ON)   # gnu11: inline asm and attributes
+set(CMAKE_BUILD_TYPE "" CACHE STRING "" FORCE)  # optimisation is chosen below, per program
+set(firmware_root ${CMAKE_CURRENT_SOURCE_DIR}/..)
+set(linker_script ${firmware_root}/common/rvp_firmware.ld)
+
+add_compile_options(-O2 -g -Wall -Wextra -ffunction-sections -fdata-sections)
+if(RVP_WERROR)
+  add_compile_options(-Werror)
+endif()
+add_compile_definitions(RVP_CLINT_HZ=${RVP_CLINT_HZ}u)
+include_directories(${RVP_GENERATED_DIR} ${firmware_root}/common ${firmware_root}/drivers)
+
+# Runtime and drivers as object libraries: their objects always reach the link, so symbols that
+# only picolibc references (stdout, _exit) resolve whatever the archive order; --gc-sections drops
+# what a program does not use.
+add_library(rvp_runtime OBJECT
+  ${firmware_root}/common/crt0.S
+  ${firmware_root}/common/trap_entry.S
+  ${firmware_root}/common/trap.c
+  ${firmware_root}/common/console.c)
+add_library(rvp_drivers OBJECT
+  ${firmware_root}/drivers/uart.c
+  ${firmware_root}/drivers/timer.c
+  ${firmware_root}/drivers/plic.c
+  ${firmware_root}/drivers/simctl.c)
+
+# rvp_add_program(name [OPT flag] [SOURCES ...]): firmware/<name>/main.c (+ SOURCES) -> <name>.elf
+function(rvp_add_program name)
+  cmake_parse_arguments(ARG "" "OPT" "SOURCES" ${ARGN})
+  add_executable(${name} ${firmware_root}/${name}/main.c ${ARG_SOURCES})
+  if(ARG_OPT)
+    target_compile_options(${name} PRIVATE ${ARG_OPT})  # later -O wins over the default -O2
+  endif()
+  target_link_libraries(${name} PRIVATE rvp_runtime rvp_drivers)
+  # -T (not -Wl,-T) so picolibc.specs drops its own picolibc.ld; -L finds the generated rvp_memory.ld.
+  target_link_options(${name} PRIVATE -T ${linker_script} -L${RVP_GENERATED_DIR}
+    -Wl,-Map=${RVP_FIRMWARE_DIR}/${name}.map)
+  set_target_properties(${name} PROPERTIES
+    SUFFIX .elf
+    RUNTIME_OUTPUT_DIRECTORY ${RVP_FIRMWARE_DIR}
+    LINK_DEPENDS "${linker_script};${RVP_GENERATED_DIR}/rvp_memory.ld")
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND ${CMAKE_SIZE} $<TARGET_FILE:${name}> VERBATIM)
+  set_property(GLOBAL APPEND PROPERTY RVP_PROGRAMS ${name})
+endfunction()
+
+rvp_add_program(hello)
+rvp_add_program(irq_demo)
+rvp_add_program(fault)
+rvp_add_program(gdb_demo OPT -Og)   # gdb steps lines and prints locals
+rvp_add_program(bench SOURCES ${firmware_root}/bench/kernels.c)
+set(RVP_BENCH_SCALE 1 CACHE STRING "Work multiplier of the bench firmware")
+target_compile_definitions(bench PRIVATE BENCH_SCALE=${RVP_BENCH_SCALE}u)
+
+get_property(programs GLOBAL PROPERTY RVP_PROGRAMS)
+if(DEFINED RVP_EXPECTED_PROGRAMS AND NOT programs STREQUAL RVP_EXPECTED_PROGRAMS)
+  message(FATAL_ERROR "firmware/CMakeLists.txt lists programs '${RVP_EXPECTED_PROGRAMS}' but "
+                      "firmware/cross/CMakeLists.txt builds '${programs}': make the two lists equal")
+endif()

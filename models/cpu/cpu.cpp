@@ -1,0 +1,1110 @@
+#include "cpu/cpu.h"
+
+#include <algorithm>
+#include <cinttypes>
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+
+#include "common/log.h"
+#include "cpu/fpu32.h"
+
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
+              "DMI accesses copy target bytes as host integers: the host must be little-endian like RISC-V");
+
+namespace rvp {
+
+using rv::DecodedInsn;
+using rv::Op;
+
+namespace {
+
+constexpr std::uint32_t kMipMask = (1u << 3) | (1u << 7) | (1u << 11);  // MSIP, MTIP, MEIP
+constexpr std::uint32_t kSign = 0x80000000u;
+
+// CSR numbers.
+enum Csr : std::uint16_t {
+    kFflags = 0x001, kFrm = 0x002, kFcsr = 0x003,
+    kMstatus = 0x300, kMisaCsr = 0x301, kMie = 0x304, kMtvec = 0x305, kMstatush = 0x310,
+    kMscratch = 0x340, kMepc = 0x341, kMcause = 0x342, kMtval = 0x343, kMip = 0x344,
+    kMcycle = 0xB00, kMinstret = 0xB02, kMcycleh = 0xB80, kMinstreth = 0xB82,
+    kCycle = 0xC00, kInstret = 0xC02, kCycleh = 0xC80, kInstreth = 0xC82,
+    kMvendorid = 0xF11, kMarchid = 0xF12, kMimpid = 0xF13, kMhartid = 0xF14, kMconfigptr = 0xF15,
+};
+
+bool is_zero_counter(std::uint16_t n) {
+    return (n >= 0xB03 && n <= 0xB1F) || (n >= 0xB83 && n <= 0xB9F) ||  // mhpmcounter3..31(h)
+           (n >= 0xC03 && n <= 0xC1F) || (n >= 0xC83 && n <= 0xC9F) ||  // hpmcounter3..31(h)
+           (n >= 0x323 && n <= 0x33F);                                  // mhpmevent3..31
+}
+
+std::string hex32(std::uint32_t v) {
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "0x%08" PRIx32, v);
+    return buf;
+}
+
+// Which CPI key an operation's cycles come from.
+enum class CpiClass { Alu, Load, Store, Branch, Jump, Mul, Div, Csr, System, Fence, Fpu, Fmove, Fdiv, Fsqrt, Fma };
+
+CpiClass cpi_class(Op op) {
+    switch (op) {
+    case Op::LB: case Op::LH: case Op::LW: case Op::LBU: case Op::LHU: case Op::FLW: return CpiClass::Load;
+    case Op::SB: case Op::SH: case Op::SW: case Op::FSW: return CpiClass::Store;
+    case Op::BEQ: case Op::BNE: case Op::BLT: case Op::BGE: case Op::BLTU: case Op::BGEU: return CpiClass::Branch;
+    case Op::JAL: case Op::JALR: case Op::MRET: return CpiClass::Jump;
+    case Op::MUL: case Op::MULH: case Op::MULHSU: case Op::MULHU: return CpiClass::Mul;
+    case Op::DIV: case Op::DIVU: case Op::REM: case Op::REMU: return CpiClass::Div;
+    case Op::CSRRW: case Op::CSRRS: case Op::CSRRC: case Op::CSRRWI: case Op::CSRRSI: case Op::CSRRCI:
+        return CpiClass::Csr;
+    case Op::ECALL: case Op::EBREAK: case Op::WFI: case Op::Illegal: return CpiClass::System;
+    case Op::FENCE: case Op::FENCE_I: return CpiClass::Fence;
+    case Op::FADD: case Op::FSUB: case Op::FMUL: case Op::FCVT_W_S: case Op::FCVT_WU_S: case Op::FCVT_S_W:
+    case Op::FCVT_S_WU:
+        return CpiClass::Fpu;
+    case Op::FSGNJ: case Op::FSGNJN: case Op::FSGNJX: case Op::FMIN: case Op::FMAX: case Op::FMV_X_W:
+    case Op::FMV_W_X: case Op::FEQ: case Op::FLT: case Op::FLE: case Op::FCLASS:
+        return CpiClass::Fmove;
+    case Op::FDIV: return CpiClass::Fdiv;
+    case Op::FSQRT: return CpiClass::Fsqrt;
+    case Op::FMADD: case Op::FMSUB: case Op::FNMSUB: case Op::FNMADD: return CpiClass::Fma;
+    default: return CpiClass::Alu;
+    }
+}
+
+config::KeySpec cpi_key(const char* name, const char* default_cycles, const char* doc) {
+    return {name, config::Kind::Integer, default_cycles, "1", "255", {}, doc};
+}
+
+}  // namespace
+
+const char* trap_cause_name(std::uint32_t mcause) {
+    switch (mcause) {
+    case cause::kInstructionMisaligned: return "instruction address misaligned";
+    case cause::kInstructionAccessFault: return "instruction access fault";
+    case cause::kIllegalInstruction: return "illegal instruction";
+    case cause::kBreakpoint: return "breakpoint";
+    case cause::kLoadMisaligned: return "load address misaligned";
+    case cause::kLoadAccessFault: return "load access fault";
+    case cause::kStoreMisaligned: return "store address misaligned";
+    case cause::kStoreAccessFault: return "store access fault";
+    case cause::kEcallFromM: return "environment call from M-mode";
+    case cause::kMachineSoftwareInterrupt: return "machine software interrupt";
+    case cause::kMachineTimerInterrupt: return "machine timer interrupt";
+    case cause::kMachineExternalInterrupt: return "machine external interrupt";
+    default: return "unknown cause";
+    }
+}
+
+const char* abi_name(unsigned i) {
+    static constexpr const char* names[32] = {"zero", "ra", "sp", "gp", "tp",  "t0",  "t1", "t2",
+                                              "s0",   "s1", "a0", "a1", "a2",  "a3",  "a4", "a5",
+                                              "a6",   "a7", "s2", "s3", "s4",  "s5",  "s6", "s7",
+                                              "s8",   "s9", "s10", "s11", "t3", "t4", "t5", "t6"};
+    return i < 32 ? names[i] : "?";
+}
+
+const char* fp_abi_name(unsigned i) {
+    static constexpr const char* names[32] = {"ft0", "ft1", "ft2",  "ft3",  "ft4", "ft5", "ft6",  "ft7",
+                                              "fs0", "fs1", "fa0",  "fa1",  "fa2", "fa3", "fa4",  "fa5",
+                                              "fa6", "fa7", "fs2",  "fs3",  "fs4", "fs5", "fs6",  "fs7",
+                                              "fs8", "fs9", "fs10", "fs11", "ft8", "ft9", "ft10", "ft11"};
+    return i < 32 ? names[i] : "?";
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Configuration and construction
+
+config::ModelSpec Cpu::config_spec() {
+    using config::Kind;
+    config::ModelSpec spec;
+    spec.name = "cpu";
+    spec.doc = "RV32IMFC soft processor (MicroBlaze V class): instruction-set simulator, TLM-2.0 LT initiator";
+    spec.keys = {
+        {"clock", Kind::Frequency, "100MHz", "1MHz", "1GHz", {}, "CPU clock (ML501 system clock); cycles convert to time with it"},
+        {"quantum", Kind::Time, "10us", "1ns", "100ms", {}, "TLM global quantum: how far the CPU may run ahead of SystemC time"},
+        {"dmi", Kind::Boolean, "true", "", "", {}, "use direct memory interface pointers where a target grants them"},
+        cpi_key("cpi_alu", "1", "cycles of integer ALU, shift, lui/auipc and fence-free system-less instructions"),
+        cpi_key("cpi_load", "1", "cycles of a load (lb..lw, flw) before bus wait states"),
+        cpi_key("cpi_store", "1", "cycles of a store (sb..sw, fsw) before bus wait states"),
+        cpi_key("cpi_branch", "1", "cycles of a conditional branch that is not taken"),
+        cpi_key("cpi_branch_taken", "3", "cycles of a conditional branch that is taken (pipeline refill)"),
+        cpi_key("cpi_jump", "3", "cycles of jal, jalr and mret"),
+        cpi_key("cpi_mul", "1", "cycles of mul, mulh, mulhsu, mulhu"),
+        cpi_key("cpi_div", "34", "cycles of div, divu, rem, remu"),
+        cpi_key("cpi_csr", "1", "cycles of a CSR instruction"),
+        cpi_key("cpi_system", "5", "cycles of ecall, ebreak, wfi and an illegal instruction"),
+        cpi_key("cpi_fence", "2", "cycles of fence and fence.i"),
+        cpi_key("cpi_fpu", "4", "cycles of fadd, fsub, fmul and the fcvt conversions"),
+        cpi_key("cpi_fmove", "1", "cycles of fsgnj*, fmin/fmax, fmv, compares and fclass"),
+        cpi_key("cpi_fdiv", "28", "cycles of fdiv.s"),
+        cpi_key("cpi_fsqrt", "27", "cycles of fsqrt.s"),
+        cpi_key("cpi_fma", "8", "cycles of fmadd/fmsub/fnmsub/fnmadd.s"),
+        cpi_key("cpi_trap", "3", "extra cycles to enter a trap handler (pipeline flush)"),
+    };
+    return spec;
+}
+
+Cpu::Cpu(sc_core::sc_module_name name, const config::Section& cfg, RunControl& run)
+    : sc_module(name), bus("bus"), run_(run) {
+    units_per_ps_ = static_cast<std::uint64_t>(sc_core::sc_time(1, sc_core::SC_PS).value());
+    if (units_per_ps_ == 0) {
+        throw std::runtime_error(std::string(this->name()) +
+                                 ": the SystemC time resolution must be 1 ps or finer");
+    }
+    const double hz = cfg.frequency_hz("clock");
+    // Internally time is kept in SystemC resolution ticks: no unit conversion on the hot paths.
+    const auto period_ps = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(1e12 / hz)));
+    period_ticks_ = period_ps * units_per_ps_;
+    quantum_ticks_ = static_cast<std::uint64_t>(cfg.time_ps("quantum")) * units_per_ps_;
+    period_time_ = time_from_ticks(period_ticks_);
+    dmi_enabled_ = cfg.boolean("dmi");
+    tlm::tlm_global_quantum::instance().set(time_from_ticks(quantum_ticks_));
+
+    auto cycles_of = [&](const char* key) {
+        return static_cast<std::uint8_t>(std::clamp<std::int64_t>(cfg.integer(key), 1, 255));
+    };
+    const std::uint8_t by_class[] = {
+        cycles_of("cpi_alu"),   cycles_of("cpi_load"),  cycles_of("cpi_store"), cycles_of("cpi_branch"),
+        cycles_of("cpi_jump"),  cycles_of("cpi_mul"),   cycles_of("cpi_div"),   cycles_of("cpi_csr"),
+        cycles_of("cpi_system"), cycles_of("cpi_fence"), cycles_of("cpi_fpu"),  cycles_of("cpi_fmove"),
+        cycles_of("cpi_fdiv"),  cycles_of("cpi_fsqrt"), cycles_of("cpi_fma")};
+    for (int op = 0; op < static_cast<int>(Op::Count); ++op) {
+        cpi_[op] = by_class[static_cast<int>(cpi_class(static_cast<Op>(op)))];
+    }
+    const std::uint32_t taken = cycles_of("cpi_branch_taken");
+    const std::uint32_t not_taken = cpi_[static_cast<int>(Op::BEQ)];
+    branch_taken_extra_ = taken > not_taken ? taken - not_taken : 0;
+    trap_cycles_ = cycles_of("cpi_trap");
+
+    pages_.assign(std::size_t(1) << (32 - kPageShift), nullptr);
+    code_flag_.assign(std::size_t(1) << (32 - kPageShift), 0);
+    dmi_asked_read_.assign(std::size_t(1) << (32 - kPageShift), false);
+    dmi_asked_write_.assign(std::size_t(1) << (32 - kPageShift), false);
+
+    bus.register_invalidate_direct_mem_ptr(this, &Cpu::invalidate_direct_mem_ptr);
+    SC_HAS_PROCESS(Cpu);
+    SC_THREAD(thread);
+}
+
+Cpu::~Cpu() = default;
+
+void Cpu::reset(std::uint32_t pc) {
+    std::fill(std::begin(x_), std::end(x_), 0u);
+    std::fill(std::begin(f_), std::end(f_), 0u);
+    pc_ = pc & ~1u;
+    mstatus_mie_ = mstatus_mpie_ = false;
+    mie_ = mscratch_ = mepc_ = mcause_ = mtval_ = 0;
+    mip_ &= kMipMask;  // interrupt lines keep their level: they are wires, not state
+    mtvec_ = kMtvecReset;
+    fflags_ = frm_ = 0;
+    mcycle_adjust_ = minstret_adjust_ = 0;
+    in_wfi_ = stopped_ = false;
+    trap_report_.clear();
+}
+
+void Cpu::attach_debugger(Debugger* debugger) { debugger_ = debugger; }
+
+// ---------------------------------------------------------------------------------------------------
+// Time
+
+std::uint64_t Cpu::now_ticks() const {
+    return static_cast<std::uint64_t>(sc_core::sc_time_stamp().value());
+}
+
+sc_core::sc_time Cpu::time_from_ticks(std::uint64_t ticks) const {
+    return sc_core::sc_time::from_value(ticks);
+}
+
+std::uint64_t Cpu::raw_cycles() const { return sync_base_ticks_ / period_ticks_ + local_cycles_; }
+
+std::uint64_t Cpu::cycles() const { return raw_cycles(); }
+
+std::uint32_t Cpu::cycles_from_time(const sc_core::sc_time& t) const {
+    const auto ticks = static_cast<std::uint64_t>(t.value());
+    return static_cast<std::uint32_t>((ticks + period_ticks_ - 1) / period_ticks_);
+}
+
+void Cpu::sync() {
+    const std::uint64_t target = sync_base_ticks_ + local_cycles_ * period_ticks_;
+    const std::uint64_t now = now_ticks();
+    if (target > now) {
+        quantum_keeper_.set(time_from_ticks(target - now));
+        quantum_keeper_.sync();
+    } else {
+        quantum_keeper_.reset();
+    }
+    sync_base_ticks_ += local_cycles_ * period_ticks_;  // keeps the cycle count exact across syncs
+    if (sync_base_ticks_ < now_ticks()) sync_base_ticks_ = now_ticks();
+    local_cycles_ = 0;
+    const std::uint64_t quantum = static_cast<std::uint64_t>(
+        tlm::tlm_global_quantum::instance().compute_local_quantum().value());
+    budget_end_ = std::max<std::uint64_t>(1, quantum / period_ticks_);
+    if (debugger_ && debugger_->interrupt_requested()) debug_halt({HaltReason::Interrupted, pc_, {}});
+}
+
+void Cpu::wait_for_interrupt() {
+    sync();
+    const std::uint64_t start = now_ticks();
+    while ((mip_ & mie_) == 0 && !stopped_ && !run_.stopped()) {
+        if (debugger_) {
+            // Keep Ctrl-C working while the firmware sleeps.
+            sc_core::wait(time_from_ticks(std::max<std::uint64_t>(quantum_ticks_, period_ticks_)), irq_event_);
+            if (debugger_ && debugger_->interrupt_requested()) {
+                debug_halt({HaltReason::Interrupted, pc_, {}});
+                break;
+            }
+        } else {
+            sc_core::wait(irq_event_);
+        }
+    }
+    wfi_ticks_ += now_ticks() - start;
+    sync_base_ticks_ = now_ticks();
+    local_cycles_ = 0;
+    in_wfi_ = false;
+}
+
+void Cpu::set_irq(unsigned mip_bit, bool level) {
+    if (mip_bit >= 32 || ((1u << mip_bit) & kMipMask) == 0) {
+        log::warning(name(), "set_irq: mip bit " + std::to_string(mip_bit) +
+                                 " is not an interrupt line (allowed: 3 MSIP, 7 MTIP, 11 MEIP); ignored");
+        return;
+    }
+    const std::uint32_t before = mip_;
+    if (level) mip_ |= 1u << mip_bit;
+    else mip_ &= ~(1u << mip_bit);
+    if (mip_ != before) {
+        stop_at_ = 0;  // leave the execution loop at the next instruction boundary
+        if (sc_core::sc_is_running()) irq_event_.notify(sc_core::SC_ZERO_TIME);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------------
+// CSRs
+
+std::uint32_t Cpu::mstatus() const {
+    // MPP is hard-wired to M (3); FS is hard-wired to Dirty (3), so SD (bit 31) reads 1.
+    return (mstatus_mie_ ? 1u << 3 : 0u) | (mstatus_mpie_ ? 1u << 7 : 0u) | (3u << 11) | (3u << 13) | kSign;
+}
+
+bool Cpu::read_csr(std::uint16_t n, std::uint32_t& v) const {
+    const std::uint64_t cyc = raw_cycles() + static_cast<std::uint64_t>(mcycle_adjust_);
+    const std::uint64_t ins = instret_ + static_cast<std::uint64_t>(minstret_adjust_);
+    switch (n) {
+    case kFflags: v = fflags_; return true;
+    case kFrm: v = frm_; return true;
+    case kFcsr: v = (std::uint32_t(frm_) << 5) | fflags_; return true;
+    case kMstatus: v = mstatus(); return true;
+    case kMisaCsr: v = kMisa; return true;
+    case kMie: v = mie_; return true;
+    case kMtvec: v = mtvec_; return true;
+    case kMstatush: v = 0; return true;
+    case kMscratch: v = mscratch_; return true;
+    case kMepc: v = mepc_; return true;
+    case kMcause: v = mcause_; return true;
+    case kMtval: v = mtval_; return true;
+    case kMip: v = mip_; return true;
+    case kMcycle: case kCycle: v = static_cast<std::uint32_t>(cyc); return true;
+    case kMcycleh: case kCycleh: v = static_cast<std::uint32_t>(cyc >> 32); return true;
+    case kMinstret: case kInstret: v = static_cast<std::uint32_t>(ins); return true;
+    case kMinstreth: case kInstreth: v = static_cast<std::uint32_t>(ins >> 32); return true;
+    case kMvendorid: case kMarchid: case kMimpid: case kMhartid: case kMconfigptr: v = 0; return true;
+    default:
+        if (is_zero_counter(n)) { v = 0; return true; }
+        return false;
+    }
+}
+
+bool Cpu::write_csr(std::uint16_t n, std::uint32_t v) {
+    if ((n >> 10) == 3) return false;  // CSR numbers 0xC00-0xFFF are read-only
+    const std::uint64_t cyc = raw_cycles() + static_cast<std::uint64_t>(mcycle_adjust_);
+    const std::uint64_t ins = instret_ + static_cast<std::uint64_t>(minstret_adjust_);
+    switch (n) {
+    case kFflags: fflags_ = v & 0x1F; return true;
+    case kFrm: frm_ = v & 7; return true;
+    case kFcsr: fflags_ = v & 0x1F; frm_ = (v >> 5) & 7; return true;
+    case kMstatus:
+        mstatus_mie_ = (v >> 3) & 1;
+        mstatus_mpie_ = (v >> 7) & 1;
+        stop_at_ = 0;  // an interrupt may have become deliverable
+        return true;
+    case kMisaCsr: return true;   // WARL: the extension set is fixed
+    case kMstatush: return true;  // all fields are zero (little-endian, no S/U)
+    case kMie: mie_ = v & kMipMask; stop_at_ = 0; return true;
+    case kMtvec: mtvec_ = v & ~2u; return true;  // modes 0 (direct) and 1 (vectored) only
+    case kMscratch: mscratch_ = v; return true;
+    case kMepc: mepc_ = v & ~1u; return true;   // IALIGN = 16 with C
+    case kMcause: mcause_ = v; return true;
+    case kMtval: mtval_ = v; return true;
+    case kMip: return true;  // MSIP/MTIP/MEIP follow the CLINT and PLIC lines: read-only here
+    case kMcycle:
+        mcycle_adjust_ += static_cast<std::int64_t>(((cyc & ~0xFFFFFFFFull) | v) - cyc);
+        return true;
+    case kMcycleh:
+        mcycle_adjust_ += static_cast<std::int64_t>(((cyc & 0xFFFFFFFFull) | (std::uint64_t(v) << 32)) - cyc);
+        return true;
+    case kMinstret:
+        // The writing instruction itself retires afterwards and is counted on top.
+        minstret_adjust_ += static_cast<std::int64_t>(((ins & ~0xFFFFFFFFull) | v) - ins) - 1;
+        return true;
+    case kMinstreth:
+        minstret_adjust_ +=
+            static_cast<std::int64_t>(((ins & 0xFFFFFFFFull) | (std::uint64_t(v) << 32)) - ins) - 1;
+        return true;
+    default:
+        return is_zero_counter(n);  // hard-wired zero counters ignore writes
+    }
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Traps
+
+void Cpu::raise(std::uint32_t mcause, std::uint32_t mtval) { take_trap(mcause, mtval); }
+
+void Cpu::take_trap(std::uint32_t mcause, std::uint32_t mtval) {
+    if (mtvec_ == kMtvecReset) {
+        unhandled_trap(mcause, mtval);
+        return;
+    }
+    mepc_ = pc_;
+    mcause_ = mcause;
+    mtval_ = mtval;
+    mstatus_mpie_ = mstatus_mie_;
+    mstatus_mie_ = false;
+    const std::uint32_t base = mtvec_ & ~3u;
+    const bool vectored = (mtvec_ & 3u) == 1u && (mcause & cause::kInterrupt) != 0;
+    pc_ = vectored ? base + 4 * (mcause & 0x7FFFFFFFu) : base;
+    local_cycles_ += trap_cycles_;
+    if (mcause & cause::kInterrupt) ++interrupts_;
+    else ++traps_;
+}
+
+void Cpu::unhandled_trap(std::uint32_t mcause, std::uint32_t mtval) {
+    std::ostringstream out;
+    char line[160];
+    std::snprintf(line, sizeof line, "unhandled trap: %s (mcause %" PRIu32 " = 0x%08" PRIx32 ")\n",
+                  trap_cause_name(mcause), mcause & 0x7FFFFFFFu, mcause);
+    out << line;
+    std::string insn = "(not fetched)";
+    if (current_ && current_->op != Op::Undecoded && !(mcause & cause::kInterrupt) &&
+        mcause != cause::kInstructionAccessFault) {
+        char buf[48];
+        if (current_->length == 2) std::snprintf(buf, sizeof buf, "0x%04" PRIx32 " (16-bit)", current_->raw & 0xFFFFu);
+        else std::snprintf(buf, sizeof buf, "0x%08" PRIx32, current_->raw);
+        insn = buf;
+    }
+    std::snprintf(line, sizeof line, "  pc 0x%08" PRIx32 "  instruction %s  mtval 0x%08" PRIx32 "\n", pc_,
+                  insn.c_str(), mtval);
+    out << line;
+    std::snprintf(line, sizeof line,
+                  "  mtvec 0x%08" PRIx32 " (reset value: no trap handler installed)  mstatus 0x%08" PRIx32
+                  "  mie 0x%08" PRIx32 "  mip 0x%08" PRIx32 "\n",
+                  mtvec_, mstatus(), mie_, mip_);
+    out << line;
+    std::snprintf(line, sizeof line, "  instructions %" PRIu64 "  cycles %" PRIu64 "  time %s\n", instret_,
+                  raw_cycles(), sc_core::sc_time_stamp().to_string().c_str());
+    out << line;
+    out << "  integer registers:\n";
+    for (unsigned i = 0; i < 32; ++i) {
+        std::snprintf(line, sizeof line, "%s x%-2u %-4s 0x%08" PRIx32, (i % 4 == 0) ? "   " : "  ", i, abi_name(i),
+                      x_[i]);
+        out << line << ((i % 4 == 3) ? "\n" : "");
+    }
+    std::snprintf(line, sizeof line, "  floating-point registers (fcsr 0x%08" PRIx32 "):\n",
+                  (std::uint32_t(frm_) << 5) | fflags_);
+    out << line;
+    for (unsigned i = 0; i < 32; ++i) {
+        std::snprintf(line, sizeof line, "%s f%-2u %-4s 0x%08" PRIx32, (i % 4 == 0) ? "   " : "  ", i,
+                      fp_abi_name(i), f_[i]);
+        out << line << ((i % 4 == 3) ? "\n" : "");
+    }
+    trap_report_ = out.str();
+    std::fputs(trap_report_.c_str(), stderr);
+    std::fflush(stderr);
+
+    char summary[200];
+    std::snprintf(summary, sizeof summary,
+                  "unhandled trap: %s at pc 0x%08" PRIx32 " (mcause 0x%08" PRIx32 ", mtval 0x%08" PRIx32 ")",
+                  trap_cause_name(mcause), pc_, mcause, mtval);
+    if (debugger_) debug_halt({HaltReason::Trap, pc_, {}});
+    run_.fail(StopKind::Trap, summary);
+    stopped_ = true;
+    stop_at_ = 0;
+}
+
+void Cpu::take_interrupt() {
+    // Standard priority: external > software > timer.
+    const std::uint32_t pending = mip_ & mie_;
+    std::uint32_t mcause;
+    if (pending & (1u << 11)) mcause = cause::kMachineExternalInterrupt;
+    else if (pending & (1u << 3)) mcause = cause::kMachineSoftwareInterrupt;
+    else mcause = cause::kMachineTimerInterrupt;
+    current_ = nullptr;
+    take_trap(mcause, 0);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Memory: DMI windows, b_transport, pre-decode cache
+
+bool Cpu::bus_transport(tlm::tlm_command command, std::uint32_t address, std::uint8_t* data, unsigned length) {
+    trans_.set_command(command);
+    trans_.set_address(address);
+    trans_.set_data_ptr(data);
+    trans_.set_data_length(length);
+    trans_.set_streaming_width(length);
+    trans_.set_byte_enable_ptr(nullptr);
+    trans_.set_byte_enable_length(0);
+    trans_.set_dmi_allowed(false);
+    trans_.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+    const std::uint64_t local_abs = sync_base_ticks_ + local_cycles_ * period_ticks_;
+    const std::uint64_t now = now_ticks();
+    // The LT delay argument is the CPU's lead over SystemC time. The usual case (no target waited
+    // since the last sync) is built with inline sc_time arithmetic, exact below 2^53 ticks.
+    sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
+    if (local_abs > now) {
+        delay = now == sync_base_ticks_ ? period_time_ * static_cast<double>(local_cycles_)
+                                        : time_from_ticks(local_abs - now);
+    }
+    bus->b_transport(trans_, delay);
+    ++bus_transactions_;
+    // Targets annotate (or wait); the CPU stalls for whole cycles until the access completes.
+    const std::uint64_t done_abs = now_ticks() + static_cast<std::uint64_t>(delay.value());
+    if (done_abs > local_abs) {
+        const std::uint64_t stall = (done_abs - local_abs + period_ticks_ - 1) / period_ticks_;
+        local_cycles_ += stall;
+        stall_cycles_ += stall;
+    }
+    if (run_.stopped()) stop_at_ = 0;  // e.g. the firmware wrote its exit code
+    if (trans_.is_dmi_allowed() && dmi_enabled_) request_dmi(address, length, command == tlm::TLM_WRITE_COMMAND);
+    return trans_.is_response_ok();
+}
+
+const Cpu::DmiRegion* Cpu::find_dmi(std::uint32_t address, unsigned length, bool write) {
+    const std::uint64_t last = std::uint64_t(address) + length - 1;
+    for (const DmiRegion& r : dmi_regions_) {
+        if (address >= r.start && last <= r.end && (write ? r.writable : r.readable)) return &r;
+    }
+    return nullptr;
+}
+
+const Cpu::DmiRegion* Cpu::request_dmi(std::uint32_t address, unsigned length, bool write) {
+    if (!dmi_enabled_) return nullptr;
+    auto& asked = write ? dmi_asked_write_ : dmi_asked_read_;
+    const std::size_t page = address >> kPageShift;
+    if (asked[page]) return nullptr;
+    asked[page] = true;
+    tlm::tlm_generic_payload request;
+    request.set_command(write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
+    request.set_address(address);
+    tlm::tlm_dmi dmi;
+    if (!bus->get_direct_mem_ptr(request, dmi) || dmi.get_dmi_ptr() == nullptr) return nullptr;
+    if (address < dmi.get_start_address() || address > dmi.get_end_address()) return nullptr;  // malformed grant
+    DmiRegion region;
+    region.start = dmi.get_start_address();
+    region.end = std::min<std::uint64_t>(dmi.get_end_address(), 0xFFFFFFFFull);
+    region.ptr = dmi.get_dmi_ptr();
+    region.readable = dmi.is_read_allowed();
+    region.writable = dmi.is_write_allowed();
+    region.read_latency = cycles_from_time(dmi.get_read_latency());
+    region.write_latency = cycles_from_time(dmi.get_write_latency());
+    // A new grant replaces any cached region it overlaps.
+    dmi_regions_.erase(std::remove_if(dmi_regions_.begin(), dmi_regions_.end(),
+                                      [&](const DmiRegion& r) { return r.start <= region.end && region.start <= r.end; }),
+                       dmi_regions_.end());
+    dmi_regions_.push_back(region);
+    read_window_ = write_window_ = Window{};
+    ++dmi_grants_;
+    return find_dmi(address, length, write);
+}
+
+void Cpu::invalidate_direct_mem_ptr(sc_dt::uint64 start, sc_dt::uint64 end) {
+    ++dmi_invalidations_;
+    dmi_regions_.erase(std::remove_if(dmi_regions_.begin(), dmi_regions_.end(),
+                                      [&](const DmiRegion& r) { return r.start <= end && start <= r.end; }),
+                       dmi_regions_.end());
+    read_window_ = write_window_ = Window{};
+    const std::uint64_t first_page = std::min<std::uint64_t>(start, 0xFFFFFFFFull) >> kPageShift;
+    const std::uint64_t last_page = std::min<std::uint64_t>(end, 0xFFFFFFFFull) >> kPageShift;
+    for (std::uint64_t p = first_page; p <= last_page && start <= 0xFFFFFFFFull; ++p) {
+        dmi_asked_read_[p] = dmi_asked_write_[p] = false;
+    }
+    // Decoded code from the region may no longer match memory: forget it and re-check its backing.
+    for (auto& page : page_store_) {
+        const std::uint64_t page_last = std::uint64_t(page->base) + kPageBytes - 1;
+        if (page->base <= end && start <= page_last) {
+            page->trusted = page->trust_checked = false;
+            page->host = nullptr;
+            std::memset(static_cast<void*>(page->slots), 0, sizeof page->slots);
+        }
+    }
+    fast_page_base_ = kNoPage;
+    fast_page_ = nullptr;
+}
+
+Cpu::CodePage& Cpu::code_page(std::uint32_t address) {
+    const std::size_t index = address >> kPageShift;
+    CodePage* page = pages_[index];
+    if (!page) {
+        page_store_.push_back(std::make_unique<CodePage>());
+        page = page_store_.back().get();
+        page->base = static_cast<std::uint32_t>(index << kPageShift);
+        pages_[index] = page;
+    }
+    return *page;
+}
+
+void Cpu::invalidate_code(std::uint32_t address, std::uint32_t length) {
+    // Slots whose instruction overlaps [address, address+length): a 32-bit instruction may start
+    // one halfword before the range, possibly on the previous page.
+    const std::uint64_t first = address >= 2 ? address - 2u : 0u;
+    const std::uint64_t last = std::uint64_t(address) + length - 1;
+    for (std::uint64_t a = first & ~1ull; a <= last && a <= 0xFFFFFFFFull; a += 2) {
+        CodePage* page = pages_[a >> kPageShift];
+        if (page) page->slots[(a & (kPageBytes - 1)) >> 1].op = Op::Undecoded;
+    }
+}
+
+void Cpu::flush_code() {
+    ++code_flushes_;
+    for (auto& page : page_store_) std::memset(static_cast<void*>(page->slots), 0, sizeof page->slots);
+}
+
+bool Cpu::fetch_bytes(std::uint32_t address, std::uint8_t* data, unsigned length) {
+    if (!dmi_enabled_) return bus_transport(tlm::TLM_READ_COMMAND, address, data, length);
+    if (const DmiRegion* r = find_dmi(address, length, false)) {
+        std::memcpy(data, r->ptr + (address - r->start), length);
+        local_cycles_ += r->read_latency;
+        return true;
+    }
+    if (const DmiRegion* r = request_dmi(address, length, false)) {
+        std::memcpy(data, r->ptr + (address - r->start), length);
+        local_cycles_ += r->read_latency;
+        return true;
+    }
+    return bus_transport(tlm::TLM_READ_COMMAND, address, data, length);
+}
+
+bool Cpu::fill_slot(CodePage& page, std::uint32_t pc, DecodedInsn& slot) {
+    std::uint32_t raw = 0;
+    const std::uint32_t offset = pc - page.base;
+    if (page.trusted && offset + 4 <= kPageBytes) {
+        std::memcpy(&raw, page.host + offset, 4);
+    } else {
+        std::uint8_t bytes[4] = {};
+        if (page.trusted) {
+            std::memcpy(bytes, page.host + offset, 2);
+        } else if (!fetch_bytes(pc, bytes, 2)) {
+            log::warning("cpu", "instruction fetch error at " + hex32(pc) + " (pc " + hex32(pc) + ")");
+            current_ = nullptr;
+            raise(cause::kInstructionAccessFault, pc);
+            return false;
+        }
+        if (rv::is_32bit(bytes[0]) && !fetch_bytes(pc + 2, bytes + 2, 2)) {
+            log::warning("cpu", "instruction fetch error at " + hex32(pc + 2) + " (pc " + hex32(pc) + ")");
+            current_ = nullptr;
+            raise(cause::kInstructionAccessFault, pc + 2);
+            return false;
+        }
+        std::memcpy(&raw, bytes, 4);
+    }
+    if (!rv::is_32bit(raw)) raw &= 0xFFFFu;
+    slot = rv::decode(raw);
+    slot.cycles = cpi_[static_cast<int>(slot.op)];
+    if (page.trusted) {
+        code_flag_[page.base >> kPageShift] = 1;
+        if (offset + 4 > kPageBytes && page.base + kPageBytes != 0) code_flag_[(page.base + kPageBytes) >> kPageShift] = 1;
+    }
+    return true;
+}
+
+DecodedInsn* Cpu::fetch_slow(std::uint32_t pc) {
+    CodePage& page = code_page(pc);
+    if (!page.trust_checked) {
+        page.trust_checked = true;
+        const DmiRegion* r = find_dmi(page.base, kPageBytes, false);
+        if (!r) r = request_dmi(page.base, kPageBytes, false);
+        // Only zero-latency code memory is trusted: otherwise every fetch must pay its latency.
+        page.trusted = r != nullptr && r->read_latency == 0;
+        page.host = page.trusted ? r->ptr + (page.base - r->start) : nullptr;
+    }
+    DecodedInsn& slot = page.slots[(pc - page.base) >> 1];
+    if (page.trusted) {
+        fast_page_base_ = page.base;
+        fast_page_ = &page;
+        if (slot.op == Op::Undecoded && !fill_slot(page, pc, slot)) return nullptr;
+        return &slot;
+    }
+    // Untrusted memory: fetch every time (its timing and its contents), reuse the decode if unchanged.
+    std::uint8_t bytes[4] = {};
+    unsigned got = 0;
+    if (fetch_bytes(pc, bytes, 4)) {
+        got = 4;
+    } else if (fetch_bytes(pc, bytes, 2)) {  // the 4-byte read may run off the end of a region
+        got = 2;
+        if (rv::is_32bit(bytes[0])) {
+            log::warning("cpu", "instruction fetch error at " + hex32(pc + 2) + " (pc " + hex32(pc) + ")");
+            current_ = nullptr;
+            raise(cause::kInstructionAccessFault, pc + 2);
+            return nullptr;
+        }
+    } else {
+        log::warning("cpu", "instruction fetch error at " + hex32(pc) + " (pc " + hex32(pc) + ")");
+        current_ = nullptr;
+        raise(cause::kInstructionAccessFault, pc);
+        return nullptr;
+    }
+    std::uint32_t raw = 0;
+    std::memcpy(&raw, bytes, 4);
+    if (!rv::is_32bit(raw) || got == 2) raw &= 0xFFFFu;
+    if (slot.op == Op::Undecoded || slot.raw != raw) {
+        slot = rv::decode(raw);
+        slot.cycles = cpi_[static_cast<int>(slot.op)];
+    }
+    return &slot;
+}
+
+template <unsigned N, bool Debug>
+inline bool Cpu::load(std::uint32_t address, std::uint32_t& value) {
+    if (address & (N - 1)) {
+        raise(cause::kLoadMisaligned, address);
+        return false;
+    }
+    if (Debug && !watchpoints_.empty()) check_watch(address, N, false);
+    if (address >= read_window_.start && std::uint64_t(address) + (N - 1) <= read_window_.end) {
+        const std::uint8_t* p = read_window_.ptr + (address - read_window_.start);
+        if constexpr (N == 1) value = *p;
+        else if constexpr (N == 2) { std::uint16_t v; std::memcpy(&v, p, 2); value = v; }
+        else std::memcpy(&value, p, 4);
+        local_cycles_ += read_window_.latency;
+        return true;
+    }
+    return load_slow(address, N, value);
+}
+
+bool Cpu::load_slow(std::uint32_t address, unsigned length, std::uint32_t& value) {
+    const DmiRegion* r = dmi_enabled_ ? find_dmi(address, length, false) : nullptr;
+    if (!r) r = request_dmi(address, length, false);
+    if (r) {
+        read_window_ = {r->start, r->end, r->ptr, r->read_latency};
+        value = 0;
+        std::memcpy(&value, r->ptr + (address - r->start), length);
+        local_cycles_ += r->read_latency;
+        return true;
+    }
+    std::uint8_t bytes[4] = {};
+    if (!bus_transport(tlm::TLM_READ_COMMAND, address, bytes, length)) {
+        log::warning("cpu", "load error at " + hex32(address) + " (pc " + hex32(pc_) + "): " +
+                                trans_.get_response_string());
+        raise(cause::kLoadAccessFault, address);
+        return false;
+    }
+    value = 0;
+    std::memcpy(&value, bytes, length);
+    return true;
+}
+
+template <unsigned N, bool Debug>
+inline bool Cpu::store(std::uint32_t address, std::uint32_t value) {
+    if (address & (N - 1)) {
+        raise(cause::kStoreMisaligned, address);
+        return false;
+    }
+    if (Debug && !watchpoints_.empty()) check_watch(address, N, true);
+    if (address >= write_window_.start && std::uint64_t(address) + (N - 1) <= write_window_.end) {
+        std::uint8_t* p = write_window_.ptr + (address - write_window_.start);
+        if constexpr (N == 1) *p = static_cast<std::uint8_t>(value);
+        else if constexpr (N == 2) { const std::uint16_t v = static_cast<std::uint16_t>(value); std::memcpy(p, &v, 2); }
+        else std::memcpy(p, &value, 4);
+        local_cycles_ += write_window_.latency;
+        if (code_flag_[address >> kPageShift]) invalidate_code(address, N);
+        return true;
+    }
+    return store_slow(address, N, value);
+}
+
+bool Cpu::store_slow(std::uint32_t address, unsigned length, std::uint32_t value) {
+    const DmiRegion* r = dmi_enabled_ ? find_dmi(address, length, true) : nullptr;
+    if (!r) r = request_dmi(address, length, true);
+    if (r) {
+        write_window_ = {r->start, r->end, r->ptr, r->write_latency};
+        std::memcpy(r->ptr + (address - r->start), &value, length);
+        local_cycles_ += r->write_latency;
+    } else {
+        std::uint8_t bytes[4];
+        std::memcpy(bytes, &value, 4);
+        if (!bus_transport(tlm::TLM_WRITE_COMMAND, address, bytes, length)) {
+            log::warning("cpu", "store error at " + hex32(address) + " (pc " + hex32(pc_) + "): " +
+                                    trans_.get_response_string());
+            raise(cause::kStoreAccessFault, address);
+            return false;
+        }
+    }
+    if (code_flag_[address >> kPageShift]) invalidate_code(address, length);
+    return true;
+}
+
+void Cpu::check_watch(std::uint32_t address, unsigned length, bool write) {
+    for (const Watchpoint& w : watchpoints_) {
+        const bool kind_matches = w.kind == BreakpointKind::AccessWatch ||
+                                  (write ? w.kind == BreakpointKind::WriteWatch : w.kind == BreakpointKind::ReadWatch);
+        const std::uint64_t w_last = std::uint64_t(w.address) + std::max<std::uint32_t>(w.length, 1) - 1;
+        if (kind_matches && address <= w_last && w.address <= std::uint64_t(address) + length - 1) {
+            watch_hit_ = true;
+            watch_event_ = {HaltReason::Watchpoint, address, w.kind};
+            return;
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Execution
+
+void Cpu::thread() {
+    sync_base_ticks_ = now_ticks();
+    local_cycles_ = 0;
+    quantum_keeper_.reset();
+    const std::uint64_t quantum = static_cast<std::uint64_t>(
+        tlm::tlm_global_quantum::instance().compute_local_quantum().value());
+    budget_end_ = std::max<std::uint64_t>(1, quantum / period_ticks_);
+    if (debugger_) {
+        debug_halt({HaltReason::Attached, pc_, {}});
+    }
+    while (!stopped_ && !run_.stopped()) {
+        if (local_cycles_ >= budget_end_) {
+            sync();
+            if (stopped_ || run_.stopped()) break;
+        }
+        if (in_wfi_) {
+            wait_for_interrupt();
+            if (stopped_ || run_.stopped()) break;
+        }
+        if (interrupt_ready()) {
+            take_interrupt();
+            if (stopped_) break;
+        }
+        stop_at_ = budget_end_;
+        if (debugger_) run_block<true>();
+        else run_block<false>();
+    }
+    // Bring SystemC time up to the CPU's own so the report's time covers the last instructions.
+    const std::uint64_t target = sync_base_ticks_ + local_cycles_ * period_ticks_;
+    if (target > now_ticks() && !run_.stopped()) sc_core::wait(time_from_ticks(target - now_ticks()));
+}
+
+// Resolves an instruction's rm field; false for reserved modes (including a reserved frm).
+#define RVP_ROUNDING(d, out)                                                        \
+    const unsigned out##_field = (d).rm == rv::kRoundDynamic ? frm_ : (d).rm;        \
+    if (out##_field > 4) goto illegal_instruction;                                   \
+    const auto out = static_cast<fpu::Rounding>(out##_field)
+
+// A trap was taken instead of retiring the instruction: a single step still ends here.
+#define RVP_TRAPPED                          \
+    {                                        \
+        if constexpr (Debug) debug_after_step(); \
+        pc = pc_;                            \
+        continue;                            \
+    }
+
+template <bool Debug>
+void Cpu::run_block() {
+    std::uint32_t* const x = x_;
+    std::uint32_t* const f = f_;
+    std::uint32_t pc = pc_;  // kept in a register; pc_ is written back after every instruction
+    while (local_cycles_ < stop_at_) {
+        DecodedInsn* d;
+        const std::uint64_t offset = std::uint64_t(pc) - fast_page_base_;
+        if (offset < kPageBytes) {
+            d = &fast_page_->slots[offset >> 1];
+            if (d->op == Op::Undecoded && !fill_slot(*fast_page_, pc, *d)) RVP_TRAPPED;
+        } else {
+            d = fetch_slow(pc);
+            if (!d) RVP_TRAPPED;
+        }
+        if constexpr (Debug) {
+            if (debugger_ && !breakpoints_.empty() && breakpoints_.count(pc) &&
+                !(skip_breakpoint_ && skip_breakpoint_pc_ == pc)) {
+                debug_halt({HaltReason::Breakpoint, pc, {}});
+                pc = pc_;
+                continue;  // the client may have changed pc or detached
+            }
+            skip_breakpoint_ = false;
+        }
+        current_ = d;
+        local_cycles_ += d->cycles;
+        std::uint32_t npc = pc + d->length;
+        const std::uint32_t rs1 = x[d->rs1];
+        const std::uint32_t rs2 = x[d->rs2];
+        const std::int32_t imm = d->imm;
+        switch (d->op) {
+        case Op::LUI: x[d->rd] = static_cast<std::uint32_t>(imm); break;
+        case Op::AUIPC: x[d->rd] = pc + static_cast<std::uint32_t>(imm); break;
+        case Op::JAL: x[d->rd] = npc; npc = pc + static_cast<std::uint32_t>(imm); break;
+        case Op::JALR: x[d->rd] = npc; npc = (rs1 + static_cast<std::uint32_t>(imm)) & ~1u; break;
+#define RVP_BRANCH(OP, COND)                                                    \
+        case Op::OP:                                                            \
+            if (COND) { npc = pc + static_cast<std::uint32_t>(imm); local_cycles_ += branch_taken_extra_; } \
+            break;
+        RVP_BRANCH(BEQ, rs1 == rs2)
+        RVP_BRANCH(BNE, rs1 != rs2)
+        RVP_BRANCH(BLT, static_cast<std::int32_t>(rs1) < static_cast<std::int32_t>(rs2))
+        RVP_BRANCH(BGE, static_cast<std::int32_t>(rs1) >= static_cast<std::int32_t>(rs2))
+        RVP_BRANCH(BLTU, rs1 < rs2)
+        RVP_BRANCH(BGEU, rs1 >= rs2)
+#undef RVP_BRANCH
+        case Op::LB: { std::uint32_t v; if (!load<1, Debug>(rs1 + imm, v)) RVP_TRAPPED;
+                       x[d->rd] = static_cast<std::uint32_t>(static_cast<std::int8_t>(v)); break; }
+        case Op::LH: { std::uint32_t v; if (!load<2, Debug>(rs1 + imm, v)) RVP_TRAPPED;
+                       x[d->rd] = static_cast<std::uint32_t>(static_cast<std::int16_t>(v)); break; }
+        case Op::LW: { std::uint32_t v; if (!load<4, Debug>(rs1 + imm, v)) RVP_TRAPPED; x[d->rd] = v; break; }
+        case Op::LBU: { std::uint32_t v; if (!load<1, Debug>(rs1 + imm, v)) RVP_TRAPPED; x[d->rd] = v; break; }
+        case Op::LHU: { std::uint32_t v; if (!load<2, Debug>(rs1 + imm, v)) RVP_TRAPPED; x[d->rd] = v; break; }
+        case Op::SB: if (!store<1, Debug>(rs1 + imm, rs2)) RVP_TRAPPED; break;
+        case Op::SH: if (!store<2, Debug>(rs1 + imm, rs2)) RVP_TRAPPED; break;
+        case Op::SW: if (!store<4, Debug>(rs1 + imm, rs2)) RVP_TRAPPED; break;
+        case Op::ADDI: x[d->rd] = rs1 + static_cast<std::uint32_t>(imm); break;
+        case Op::SLTI: x[d->rd] = static_cast<std::int32_t>(rs1) < imm; break;
+        case Op::SLTIU: x[d->rd] = rs1 < static_cast<std::uint32_t>(imm); break;
+        case Op::XORI: x[d->rd] = rs1 ^ static_cast<std::uint32_t>(imm); break;
+        case Op::ORI: x[d->rd] = rs1 | static_cast<std::uint32_t>(imm); break;
+        case Op::ANDI: x[d->rd] = rs1 & static_cast<std::uint32_t>(imm); break;
+        case Op::SLLI: x[d->rd] = rs1 << imm; break;
+        case Op::SRLI: x[d->rd] = rs1 >> imm; break;
+        case Op::SRAI: x[d->rd] = static_cast<std::uint32_t>(static_cast<std::int32_t>(rs1) >> imm); break;
+        case Op::ADD: x[d->rd] = rs1 + rs2; break;
+        case Op::SUB: x[d->rd] = rs1 - rs2; break;
+        case Op::SLL: x[d->rd] = rs1 << (rs2 & 31); break;
+        case Op::SLT: x[d->rd] = static_cast<std::int32_t>(rs1) < static_cast<std::int32_t>(rs2); break;
+        case Op::SLTU: x[d->rd] = rs1 < rs2; break;
+        case Op::XOR: x[d->rd] = rs1 ^ rs2; break;
+        case Op::SRL: x[d->rd] = rs1 >> (rs2 & 31); break;
+        case Op::SRA: x[d->rd] = static_cast<std::uint32_t>(static_cast<std::int32_t>(rs1) >> (rs2 & 31)); break;
+        case Op::OR: x[d->rd] = rs1 | rs2; break;
+        case Op::AND: x[d->rd] = rs1 & rs2; break;
+        case Op::MUL: x[d->rd] = rs1 * rs2; break;
+        case Op::MULH:
+            x[d->rd] = static_cast<std::uint32_t>(
+                (std::int64_t(static_cast<std::int32_t>(rs1)) * std::int64_t(static_cast<std::int32_t>(rs2))) >> 32);
+            break;
+        case Op::MULHSU:
+            x[d->rd] = static_cast<std::uint32_t>(
+                (std::int64_t(static_cast<std::int32_t>(rs1)) * std::int64_t(rs2)) >> 32);
+            break;
+        case Op::MULHU: x[d->rd] = static_cast<std::uint32_t>((std::uint64_t(rs1) * rs2) >> 32); break;
+        case Op::DIV:
+            if (rs2 == 0) x[d->rd] = 0xFFFFFFFFu;
+            else if (rs1 == kSign && rs2 == 0xFFFFFFFFu) x[d->rd] = kSign;
+            else x[d->rd] = static_cast<std::uint32_t>(static_cast<std::int32_t>(rs1) / static_cast<std::int32_t>(rs2));
+            break;
+        case Op::DIVU: x[d->rd] = rs2 == 0 ? 0xFFFFFFFFu : rs1 / rs2; break;
+        case Op::REM:
+            if (rs2 == 0) x[d->rd] = rs1;
+            else if (rs1 == kSign && rs2 == 0xFFFFFFFFu) x[d->rd] = 0;
+            else x[d->rd] = static_cast<std::uint32_t>(static_cast<std::int32_t>(rs1) % static_cast<std::int32_t>(rs2));
+            break;
+        case Op::REMU: x[d->rd] = rs2 == 0 ? rs1 : rs1 % rs2; break;
+        case Op::FENCE: break;
+        case Op::FENCE_I:
+            flush_code();
+            break;
+        case Op::ECALL: raise(cause::kEcallFromM, 0); RVP_TRAPPED;
+        case Op::EBREAK: raise(cause::kBreakpoint, pc); RVP_TRAPPED;
+        case Op::MRET:
+            npc = mepc_;
+            mstatus_mie_ = mstatus_mpie_;
+            mstatus_mpie_ = true;
+            stop_at_ = 0;  // interrupts may be enabled again
+            break;
+        case Op::WFI:
+            if ((mip_ & mie_) == 0) {
+                in_wfi_ = true;
+                stop_at_ = 0;
+            }
+            break;
+        case Op::CSRRW: case Op::CSRRS: case Op::CSRRC: case Op::CSRRWI: case Op::CSRRSI: case Op::CSRRCI: {
+            const auto number = static_cast<std::uint16_t>(imm);
+            const bool immediate = d->op >= Op::CSRRWI;
+            const std::uint32_t source = immediate ? d->rs1 : rs1;
+            const bool is_write = d->op == Op::CSRRW || d->op == Op::CSRRWI;
+            std::uint32_t old;
+            if (!read_csr(number, old)) goto illegal_instruction;
+            if (is_write || d->rs1 != 0) {  // csrrs/csrrc with x0 (or uimm 0) do not write
+                std::uint32_t value = source;
+                if (d->op == Op::CSRRS || d->op == Op::CSRRSI) value = old | source;
+                else if (d->op == Op::CSRRC || d->op == Op::CSRRCI) value = old & ~source;
+                if (!write_csr(number, value)) goto illegal_instruction;
+            }
+            x[d->rd] = old;
+            break;
+        }
+        case Op::FLW: { std::uint32_t v; if (!load<4, Debug>(rs1 + imm, v)) RVP_TRAPPED; f[d->rd] = v; break; }
+        case Op::FSW: if (!store<4, Debug>(rs1 + imm, f[d->rs2])) RVP_TRAPPED; break;
+        case Op::FMADD: { RVP_ROUNDING(*d, rm); f[d->rd] = fpu::fma(f[d->rs1], f[d->rs2], f[d->rs3], rm, fflags_); break; }
+        case Op::FMSUB: { RVP_ROUNDING(*d, rm); f[d->rd] = fpu::fma(f[d->rs1], f[d->rs2], f[d->rs3] ^ kSign, rm, fflags_); break; }
+        case Op::FNMSUB: { RVP_ROUNDING(*d, rm); f[d->rd] = fpu::fma(f[d->rs1] ^ kSign, f[d->rs2], f[d->rs3], rm, fflags_); break; }
+        case Op::FNMADD: { RVP_ROUNDING(*d, rm); f[d->rd] = fpu::fma(f[d->rs1] ^ kSign, f[d->rs2], f[d->rs3] ^ kSign, rm, fflags_); break; }
+        case Op::FADD: { RVP_ROUNDING(*d, rm); f[d->rd] = fpu::add(f[d->rs1], f[d->rs2], rm, fflags_); break; }
+        case Op::FSUB: { RVP_ROUNDING(*d, rm); f[d->rd] = fpu::sub(f[d->rs1], f[d->rs2], rm, fflags_); break; }
+        case Op::FMUL: { RVP_ROUNDING(*d, rm); f[d->rd] = fpu::mul(f[d->rs1], f[d->rs2], rm, fflags_); break; }
+        case Op::FDIV: { RVP_ROUNDING(*d, rm); f[d->rd] = fpu::div(f[d->rs1], f[d->rs2], rm, fflags_); break; }
+        case Op::FSQRT: { RVP_ROUNDING(*d, rm); f[d->rd] = fpu::sqrt(f[d->rs1], rm, fflags_); break; }
+        case Op::FSGNJ: f[d->rd] = (f[d->rs1] & ~kSign) | (f[d->rs2] & kSign); break;
+        case Op::FSGNJN: f[d->rd] = (f[d->rs1] & ~kSign) | (~f[d->rs2] & kSign); break;
+        case Op::FSGNJX: f[d->rd] = f[d->rs1] ^ (f[d->rs2] & kSign); break;
+        case Op::FMIN: f[d->rd] = fpu::min(f[d->rs1], f[d->rs2], fflags_); break;
+        case Op::FMAX: f[d->rd] = fpu::max(f[d->rs1], f[d->rs2], fflags_); break;
+        case Op::FCVT_W_S: { RVP_ROUNDING(*d, rm); x[d->rd] = static_cast<std::uint32_t>(fpu::to_int32(f[d->rs1], rm, fflags_)); break; }
+        case Op::FCVT_WU_S: { RVP_ROUNDING(*d, rm); x[d->rd] = fpu::to_uint32(f[d->rs1], rm, fflags_); break; }
+        case Op::FMV_X_W: x[d->rd] = f[d->rs1]; break;
+        case Op::FEQ: x[d->rd] = fpu::eq(f[d->rs1], f[d->rs2], fflags_); break;
+        case Op::FLT: x[d->rd] = fpu::lt(f[d->rs1], f[d->rs2], fflags_); break;
+        case Op::FLE: x[d->rd] = fpu::le(f[d->rs1], f[d->rs2], fflags_); break;
+        case Op::FCLASS: x[d->rd] = fpu::classify(f[d->rs1]); break;
+        case Op::FCVT_S_W: { RVP_ROUNDING(*d, rm); f[d->rd] = fpu::from_int32(static_cast<std::int32_t>(rs1), rm, fflags_); break; }
+        case Op::FCVT_S_WU: { RVP_ROUNDING(*d, rm); f[d->rd] = fpu::from_uint32(rs1, rm, fflags_); break; }
+        case Op::FMV_W_X: f[d->rd] = rs1; break;
+        case Op::Illegal:
+        case Op::Undecoded:
+        case Op::Count:
+        illegal_instruction:
+            raise(cause::kIllegalInstruction, d->raw);
+            RVP_TRAPPED;
+        }
+        pc_ = pc = npc;
+        ++instret_;
+        if constexpr (Debug) {
+            debug_after_step();
+            pc = pc_;
+        }
+    }
+}
+#undef RVP_TRAPPED
+#undef RVP_ROUNDING
+
+template void Cpu::run_block<false>();
+template void Cpu::run_block<true>();
+
+// ---------------------------------------------------------------------------------------------------
+// Debugging
+
+void Cpu::debug_after_step() {
+    if (!debugger_ || stopped_) return;
+    if (watch_hit_) {
+        watch_hit_ = false;
+        debug_halt(watch_event_);
+    } else if (stepping_) {
+        debug_halt({HaltReason::Step, pc_, {}});
+    }
+}
+
+void Cpu::debug_halt(const HaltEvent& event) {
+    if (!debugger_) return;
+    const ResumeAction action = debugger_->halted(event);
+    switch (action) {
+    case ResumeAction::Continue: stepping_ = false; break;
+    case ResumeAction::Step: stepping_ = true; break;
+    case ResumeAction::Detach:
+        debugger_ = nullptr;
+        stepping_ = false;
+        breakpoints_.clear();
+        watchpoints_.clear();
+        break;
+    case ResumeAction::Kill:
+        run_.fail(StopKind::Error, "the debugger killed the run");
+        stopped_ = true;
+        break;
+    }
+    skip_breakpoint_ = true;  // resuming on a breakpoint executes that instruction first
+    skip_breakpoint_pc_ = pc_;
+    stop_at_ = 0;             // re-evaluate the loop (debugger or not, pending interrupts)
+}
+
+bool Cpu::read_register(unsigned regno, std::uint32_t& value) {
+    if (regno < 32) { value = x_[regno]; return true; }
+    if (regno == 32) { value = pc_; return true; }
+    if (regno >= 33 && regno < 65) { value = f_[regno - 33]; return true; }
+    if (regno >= 65 && regno < 65 + 4096) return read_csr(static_cast<std::uint16_t>(regno - 65), value);
+    return false;
+}
+
+bool Cpu::write_register(unsigned regno, std::uint32_t value) {
+    if (regno == 0) return true;  // x0 stays zero
+    if (regno < 32) { x_[regno] = value; return true; }
+    if (regno == 32) { pc_ = value & ~1u; return true; }
+    if (regno >= 33 && regno < 65) { f_[regno - 33] = value; return true; }
+    if (regno >= 65 && regno < 65 + 4096) {
+        std::uint32_t old;
+        const auto number = static_cast<std::uint16_t>(regno - 65);
+        return read_csr(number, old) && write_csr(number, value);
+    }
+    return false;
+}
+
+bool Cpu::read_memory(std::uint32_t address, std::uint8_t* data, std::size_t length) {
+    tlm::tlm_generic_payload t;
+    t.set_command(tlm::TLM_READ_COMMAND);
+    t.set_address(address);
+    t.set_data_ptr(data);
+    t.set_data_length(static_cast<unsigned>(length));
+    t.set_streaming_width(static_cast<unsigned>(length));
+    return bus->transport_dbg(t) == length;
+}
+
+bool Cpu::write_memory(std::uint32_t address, const std::uint8_t* data, std::size_t length) {
+    std::vector<std::uint8_t> copy(data, data + length);
+    tlm::tlm_generic_payload t;
+    t.set_command(tlm::TLM_WRITE_COMMAND);
+    t.set_address(address);
+    t.set_data_ptr(copy.data());
+    t.set_data_length(static_cast<unsigned>(length));
+    t.set_streaming_width(static_cast<unsigned>(length));
+    const bool ok = bus->transport_dbg(t) == length;
+    if (length > 0) invalidate_code(address, static_cast<std::uint32_t>(length));
+    return ok;
+}
+
+bool Cpu::insert_breakpoint(BreakpointKind kind, std::uint32_t address, std::uint32_t length) {
+    if (kind == BreakpointKind::Software || kind == BreakpointKind::Hardware) {
+        breakpoints_.insert(address);
+    } else {
+        watchpoints_.push_back({kind, address, length});
+    }
+    stop_at_ = 0;
+    return true;
+}
+
+bool Cpu::remove_breakpoint(BreakpointKind kind, std::uint32_t address, std::uint32_t length) {
+    if (kind == BreakpointKind::Software || kind == BreakpointKind::Hardware) {
+        return breakpoints_.erase(address) > 0;
+    }
+    const auto it = std::find_if(watchpoints_.begin(), watchpoints_.end(), [&](const Watchpoint& w) {
+        return w.kind == kind && w.address == address && w.length == length;
+    });
+    if (it == watchpoints_.end()) return false;
+    watchpoints_.erase(it);
+    return true;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Metrics
+
+nlohmann::ordered_json Cpu::metrics() const {
+    nlohmann::ordered_json m;
+    const std::uint64_t cycles = raw_cycles();
+    m["instructions"] = instret_;
+    m["cycles"] = cycles;
+    m["cpi"] = instret_ ? static_cast<double>(cycles) / static_cast<double>(instret_) : 0.0;
+    m["wfi_time_s"] = static_cast<double>(wfi_ticks_) / static_cast<double>(units_per_ps_) * 1e-12;
+    m["traps"] = traps_;
+    m["interrupts"] = interrupts_;
+    m["bus_transactions"] = bus_transactions_;
+    m["stall_cycles"] = stall_cycles_;
+    m["dmi_grants"] = dmi_grants_;
+    m["dmi_invalidations"] = dmi_invalidations_;
+    m["code_cache_flushes"] = code_flushes_;
+    m["pc"] = hex32(pc_);
+    return m;
+}
+
+}  // namespace rvp

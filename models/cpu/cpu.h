@@ -1,0 +1,215 @@
+// The soft processor: an RV32IMFC + Zicsr + Zifencei instruction-set simulator, machine mode only,
+// as a TLM-2.0 loosely-timed initiator (DMI where granted, b_transport otherwise, a quantum keeper).
+// See models/cpu/README.md for what is modelled, the timing model and the configuration keys.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+#include <tlm_utils/tlm_quantumkeeper.h>
+
+#include "common/run_control.h"
+#include "cpu/debug.h"
+#include "cpu/decode.h"
+#include "vp/config/config.h"
+
+namespace rvp {
+
+// mcause exception codes (interrupts have bit 31 set on top of the interrupt number).
+namespace cause {
+constexpr std::uint32_t kInstructionMisaligned = 0;
+constexpr std::uint32_t kInstructionAccessFault = 1;
+constexpr std::uint32_t kIllegalInstruction = 2;
+constexpr std::uint32_t kBreakpoint = 3;
+constexpr std::uint32_t kLoadMisaligned = 4;
+constexpr std::uint32_t kLoadAccessFault = 5;
+constexpr std::uint32_t kStoreMisaligned = 6;
+constexpr std::uint32_t kStoreAccessFault = 7;
+constexpr std::uint32_t kEcallFromM = 11;
+constexpr std::uint32_t kInterrupt = 0x80000000u;
+constexpr std::uint32_t kMachineSoftwareInterrupt = kInterrupt | 3;
+constexpr std::uint32_t kMachineTimerInterrupt = kInterrupt | 7;
+constexpr std::uint32_t kMachineExternalInterrupt = kInterrupt | 11;
+}  // namespace cause
+
+// The name of an mcause value, e.g. "illegal instruction", "machine timer interrupt".
+const char* trap_cause_name(std::uint32_t mcause);
+// ABI name of integer register i ("zero", "ra", ...) and FP register i ("ft0", ...).
+const char* abi_name(unsigned i);
+const char* fp_abi_name(unsigned i);
+
+class Cpu : public sc_core::sc_module, public DebugTarget {
+public:
+    static config::ModelSpec config_spec();
+
+    // mtvec after reset; a trap taken while mtvec still holds it is reported as unhandled.
+    static constexpr std::uint32_t kMtvecReset = 0;
+    static constexpr std::uint32_t kMisa = 0x40001124u;  // MXL=32, I M F C
+
+    Cpu(sc_core::sc_module_name name, const config::Section& cfg, RunControl& run);
+    ~Cpu() override;
+
+    tlm_utils::simple_initiator_socket<Cpu> bus;  // fetch, loads and stores; DMI
+
+    // Level interrupt lines into mip: 3 = MSIP, 7 = MTIP, 11 = MEIP. Any SystemC process may call it.
+    void set_irq(unsigned mip_bit, bool level);
+    // Before sc_start: pc = ELF entry, all registers 0, CSRs at their reset values.
+    void reset(std::uint32_t pc);
+    // GDB stub; nullptr = none (the fast path without debug checks).
+    void attach_debugger(Debugger* debugger);
+
+    nlohmann::ordered_json metrics() const;
+    // The unhandled-trap report (empty when none happened), as printed to stderr.
+    const std::string& trap_report() const { return trap_report_; }
+
+    // Architectural state, for the platform's report and for tests.
+    std::uint32_t pc() const { return pc_; }
+    std::uint32_t x(unsigned i) const { return i < 32 ? x_[i] : 0; }
+    std::uint32_t f(unsigned i) const { return i < 32 ? f_[i] : 0; }
+    std::uint64_t instructions() const { return instret_; }
+    std::uint64_t cycles() const;
+    // Side-effect-free CSR read; false for a CSR that does not exist.
+    bool read_csr(std::uint16_t number, std::uint32_t& value) const;
+
+    // DebugTarget
+    bool read_register(unsigned regno, std::uint32_t& value) override;
+    bool write_register(unsigned regno, std::uint32_t value) override;
+    bool read_memory(std::uint32_t address, std::uint8_t* data, std::size_t length) override;
+    bool write_memory(std::uint32_t address, const std::uint8_t* data, std::size_t length) override;
+    bool insert_breakpoint(BreakpointKind kind, std::uint32_t address, std::uint32_t length) override;
+    bool remove_breakpoint(BreakpointKind kind, std::uint32_t address, std::uint32_t length) override;
+
+private:
+    static constexpr unsigned kPageShift = 12;
+    static constexpr std::uint32_t kPageBytes = 1u << kPageShift;
+    static constexpr std::uint64_t kNoPage = ~std::uint64_t(0) >> 1;  // never matches a 32-bit pc
+
+    // Pre-decoded instructions of one 4 KiB page, one slot per halfword.
+    struct CodePage {
+        std::uint32_t base = 0;
+        bool trusted = false;        // backed by DMI: slots stay valid until a store/fence.i/invalidation
+        bool trust_checked = false;
+        const std::uint8_t* host = nullptr;  // DMI pointer to the page's first byte when trusted
+        rv::DecodedInsn slots[kPageBytes / 2];
+    };
+    struct DmiRegion {
+        std::uint64_t start = 0, end = 0;  // inclusive, as tlm_dmi gives them
+        std::uint8_t* ptr = nullptr;       // host address of `start`
+        bool readable = false, writable = false;
+        std::uint32_t read_latency = 0, write_latency = 0;  // cycles per access
+    };
+    // The DMI region used last for one kind of access (empty: start > end).
+    struct Window {
+        std::uint64_t start = 1, end = 0;
+        std::uint8_t* ptr = nullptr;
+        std::uint32_t latency = 0;
+    };
+    struct Watchpoint {
+        BreakpointKind kind;
+        std::uint32_t address, length;
+    };
+
+    void thread();
+    template <bool Debug> void run_block();
+    rv::DecodedInsn* fetch_slow(std::uint32_t pc);
+    bool fill_slot(CodePage& page, std::uint32_t pc, rv::DecodedInsn& slot);
+    bool fetch_bytes(std::uint32_t address, std::uint8_t* data, unsigned length);
+    CodePage& code_page(std::uint32_t address);
+
+    template <unsigned N, bool Debug> bool load(std::uint32_t address, std::uint32_t& value);
+    template <unsigned N, bool Debug> bool store(std::uint32_t address, std::uint32_t value);
+    bool load_slow(std::uint32_t address, unsigned length, std::uint32_t& value);
+    bool store_slow(std::uint32_t address, unsigned length, std::uint32_t value);
+    bool bus_transport(tlm::tlm_command command, std::uint32_t address, std::uint8_t* data, unsigned length);
+    const DmiRegion* find_dmi(std::uint32_t address, unsigned length, bool write);
+    const DmiRegion* request_dmi(std::uint32_t address, unsigned length, bool write);
+    void invalidate_direct_mem_ptr(sc_dt::uint64 start, sc_dt::uint64 end);
+    void invalidate_code(std::uint32_t address, std::uint32_t length);
+    void flush_code();
+    void check_watch(std::uint32_t address, unsigned length, bool write);
+
+    void raise(std::uint32_t mcause, std::uint32_t mtval);
+    void take_trap(std::uint32_t mcause, std::uint32_t mtval);
+    void unhandled_trap(std::uint32_t mcause, std::uint32_t mtval);
+    bool write_csr(std::uint16_t number, std::uint32_t value);
+    std::uint32_t mstatus() const;
+    bool interrupt_ready() const { return mstatus_mie_ && (mip_ & mie_) != 0; }
+    void take_interrupt();
+    void sync();
+    void wait_for_interrupt();
+    void debug_halt(const HaltEvent& event);
+    void debug_after_step();
+
+    std::uint64_t now_ticks() const;
+    sc_core::sc_time time_from_ticks(std::uint64_t ticks) const;
+    std::uint64_t raw_cycles() const;
+    std::uint32_t cycles_from_time(const sc_core::sc_time& t) const;
+
+    RunControl& run_;
+    Debugger* debugger_ = nullptr;
+
+    // Architectural state. x_[32] absorbs writes to x0 (see rv::kSinkRegister).
+    std::uint32_t x_[33] = {};
+    std::uint32_t f_[32] = {};
+    std::uint32_t pc_ = 0;
+    bool mstatus_mie_ = false, mstatus_mpie_ = false;
+    std::uint32_t mie_ = 0, mip_ = 0, mtvec_ = kMtvecReset, mscratch_ = 0, mepc_ = 0, mcause_ = 0, mtval_ = 0;
+    std::uint8_t fflags_ = 0, frm_ = 0;
+    std::int64_t mcycle_adjust_ = 0, minstret_adjust_ = 0;  // counter writes, relative to the true counts
+    const rv::DecodedInsn* current_ = nullptr;              // the instruction executing (trap reports)
+
+    // Configuration.
+    std::uint64_t period_ticks_ = 10000;
+    std::uint64_t quantum_ticks_ = 0;
+    sc_core::sc_time period_time_;
+    bool dmi_enabled_ = true;
+    std::uint8_t cpi_[static_cast<int>(rv::Op::Count)] = {};
+    std::uint32_t branch_taken_extra_ = 0;
+    std::uint32_t trap_cycles_ = 0;
+    std::uint64_t units_per_ps_ = 1;
+
+    // Time: the CPU runs ahead of SystemC by local_cycles_ since sync_base_ticks_.
+    tlm_utils::tlm_quantumkeeper quantum_keeper_;
+    std::uint64_t sync_base_ticks_ = 0;
+    std::uint64_t local_cycles_ = 0;
+    std::uint64_t budget_end_ = 0;  // local cycle count at which the quantum is used up
+    std::uint64_t stop_at_ = 0;     // run_block runs while local_cycles_ < stop_at_; 0 = look now
+    bool in_wfi_ = false;
+    bool stopped_ = false;
+    sc_core::sc_event irq_event_;
+
+    // Pre-decode cache and DMI.
+    std::vector<CodePage*> pages_;                 // indexed by address >> kPageShift
+    std::vector<std::unique_ptr<CodePage>> page_store_;
+    std::vector<std::uint8_t> code_flag_;          // page may hold slots a store must invalidate
+    std::uint64_t fast_page_base_ = kNoPage;
+    CodePage* fast_page_ = nullptr;
+    std::vector<DmiRegion> dmi_regions_;
+    std::vector<bool> dmi_asked_read_, dmi_asked_write_;  // per page: asked once already
+    Window read_window_, write_window_;
+    tlm::tlm_generic_payload trans_;
+
+    // Debugging.
+    std::set<std::uint32_t> breakpoints_;
+    std::vector<Watchpoint> watchpoints_;
+    bool stepping_ = false;
+    bool skip_breakpoint_ = false;
+    std::uint32_t skip_breakpoint_pc_ = 0;
+    bool watch_hit_ = false;
+    HaltEvent watch_event_;
+
+    // Metrics.
+    std::uint64_t instret_ = 0;
+    std::uint64_t traps_ = 0, interrupts_ = 0, bus_transactions_ = 0, stall_cycles_ = 0;
+    std::uint64_t wfi_ticks_ = 0, code_flushes_ = 0, dmi_grants_ = 0, dmi_invalidations_ = 0;
+    std::string trap_report_;
+};
+
+}  // namespace rvp

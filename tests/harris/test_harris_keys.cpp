@@ -1,0 +1,51 @@
+// The "harris" configuration keys: declared defaults equal HarrisParams{}, ranges are enforced with
+// the config layer's located errors, and the section converts to HarrisParams.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "harris/ref/harris_keys.h"
+
+namespace rvp::harris {
+namespace {
+
+TEST(HarrisKeys, DefaultsMatchHarrisParams) {
+    config::Registry registry;
+    registry.add(harris_config_spec());
+    const config::Settings settings(registry);
+    const HarrisParams params = harris_params_from(settings.section("harris"));
+    const HarrisParams defaults;
+    EXPECT_EQ(params.threshold, defaults.threshold);
+    EXPECT_EQ(params.nms_window, defaults.nms_window);
+    EXPECT_EQ(registry.models().at(0).name, "harris");
+}
+
+TEST(HarrisKeys, OverridesReachTheParams) {
+    config::Registry registry;
+    registry.add(harris_config_spec());
+    config::Settings settings(registry);
+    settings.set("harris", "threshold", "123456", {"--set", 0, 0});
+    settings.set("harris", "nms_window", "8", {"--set", 0, 0});
+    const HarrisParams params = harris_params_from(settings.section("harris"));
+    EXPECT_EQ(params.threshold, 123456);
+    EXPECT_EQ(params.nms_window, 8);
+}
+
+TEST(HarrisKeys, OutOfRangeValuesNameFileLineAndRange) {
+    config::Registry registry;
+    registry.add(harris_config_spec());
+    config::Settings settings(registry);
+    try {
+        settings.set("harris", "nms_window", "9", {"scenario.yaml", 12, 5});
+        FAIL() << "expected config::Error";
+    } catch (const config::Error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("scenario.yaml:12"), std::string::npos) << what;
+        EXPECT_NE(what.find("4 .. 8"), std::string::npos) << what;
+    }
+    EXPECT_THROW(settings.set("harris", "threshold", "-5", {"s.yaml", 3, 1}), config::Error);
+    EXPECT_THROW(settings.set("harris", "threshold", "lots", {"s.yaml", 3, 1}), config::Error);
+}
+
+}  // namespace
+}  // namespace rvp::harris

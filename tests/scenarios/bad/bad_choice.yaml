@@ -1,0 +1,4 @@
+name: bad_choice
+firmware: hello
+ddr2:
+  model: fast

@@ -1,0 +1,4 @@
+name: bad_unit
+firmware: hello
+cpu:
+  quantum: 10 parsecs

@@ -1,0 +1,2 @@
+name: missing_firmware
+time_limit: 1ms

@@ -1,0 +1,2 @@
+name: not_an_elf
+firmware: not_an_elf.elf

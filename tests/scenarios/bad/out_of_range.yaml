@@ -1,0 +1,4 @@
+name: out_of_range
+firmware: hello
+bram:
+  size: 8MiB

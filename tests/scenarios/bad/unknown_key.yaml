@@ -1,0 +1,5 @@
+name: unknown_key
+firmware: hello
+cpu:
+  clock: 100MHz
+  quantom: 1us

@@ -1,0 +1,5 @@
+name: unknown_section
+firmware: hello
+expekt:
+  - metric: run.exit_code
+    equals: 0

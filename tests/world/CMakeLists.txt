@@ -1,0 +1,5 @@
+rvp_add_gtest(test_world_config SOURCES test_world_config.cpp LIBS rvp_world)
+rvp_add_gtest(test_world_camera SOURCES test_world_camera.cpp LIBS rvp_world)
+rvp_add_gtest(test_world_trajectory SOURCES test_world_trajectory.cpp LIBS rvp_world)
+rvp_add_gtest(test_world_render SOURCES test_world_render.cpp LIBS rvp_world)
+rvp_add_gtest(test_world_door SOURCES test_world_door.cpp LIBS rvp_world)

@@ -1,0 +1,18 @@
+# The scenario's 3-D world, trajectory, stereo rig and renderer (no SystemC).
+add_library(rvp_world STATIC
+  yaml_reader.cpp
+  stereo_rig.cpp
+  texture.cpp
+  world.cpp
+  trajectory.cpp
+  renderer.cpp
+  scene.cpp)
+target_include_directories(rvp_world PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(rvp_world PUBLIC rvp_image rvp_config yaml-cpp Eigen3::Eigen ${OpenCV_LIBS}
+                      Threads::Threads)
+# Image textures named relative to the scenario fall back to the shared data folder.
+target_compile_definitions(rvp_world PRIVATE RVP_WORLD_SHARED_DATA="${RVP_SHARED_DATA}")
+
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE rvp_world)
+target_compile_definitions(bench_render PRIVATE RVP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
