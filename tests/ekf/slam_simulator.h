@@ -4,10 +4,16 @@
 
 #include <cmath>
 #include <cstdint>
+#include <ostream>
 #include <random>
 #include <vector>
 
 #include "ekf/ref/ekf.h"
+
+namespace rvp::ekf {
+// Readable names of parametrised tests in gtest output.
+inline void PrintTo(Parametrisation p, std::ostream* os) { *os << parametrisation_name(p); }
+}  // namespace rvp::ekf
 
 namespace rvp::ekf::test {
 

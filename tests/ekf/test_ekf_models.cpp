@@ -7,6 +7,7 @@
 
 #include "ekf/ref/camera_measurement.h"
 #include "ekf/ref/ekf_models.h"
+#include "slam_simulator.h"
 
 namespace rvp::ekf {
 namespace {
