@@ -234,8 +234,10 @@ Scenario load_scenario(const std::string& path, config::Settings& settings,
                                                     key + ")");
             for (const auto& entry : v) {
                 const std::string name = entry.first.as<std::string>();
+                // An unknown key is reported where the key is, a bad value where the value is.
+                const bool known = settings.registry().key(key, name) != nullptr;
                 settings.set(key, name, scalar(path, entry.second, key + "." + name),
-                             origin_of(path, entry.second.IsNull() ? entry.first : entry.second));
+                             origin_of(path, known && !entry.second.IsNull() ? entry.second : entry.first));
             }
         } else {
             throw Error(at, "unknown key '" + key + "'; allowed: " + joined(config::nearest(key, allowed)));

@@ -1,0 +1,15 @@
+// Configuration keys of the Harris corner core (model "harris"). Later issues add clocks and model
+// selection to the same spec, in harris_keys.cpp.
+#pragma once
+
+#include "harris/ref/harris_ref.h"
+#include "vp/config/config.h"
+
+namespace rvp::harris {
+
+rvp::config::ModelSpec harris_config_spec();
+// The reference model's parameters from the effective configuration (the key ranges equal the
+// ranges validate() accepts, so a value that passed the config layer is always usable).
+HarrisParams harris_params_from(const rvp::config::Section& section);
+
+}  // namespace rvp::harris
