@@ -1,5 +1,5 @@
 # One folder per area; each test file tests one model.
-foreach(area config models cpu fpu gdb harris stereo ekf world platform scenarios)
+foreach(area config models cpu fpu gdb harris stereo ekf world platform scenarios replay)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -41,7 +41,7 @@ rvp_scenario_test(bad.range 2 "out_of_range.yaml:4:9: value '8MiB' for 'size' is
 rvp_scenario_test(bad.malformed_yaml 2 "malformed.yaml:[0-9]+:[0-9]+: malformed YAML"
                   check ${BAD}/malformed.yaml)
 rvp_scenario_test(bad.missing_firmware 2 "missing_firmware.yaml:1:1: missing required key 'firmware'"
-                  check ${BAD}/missing_firmware.yaml)
+                  run ${BAD}/missing_firmware.yaml)
 rvp_scenario_test(bad.unknown_section 2 "unknown_section.yaml:3:1: unknown key 'expekt'; allowed: expect"
                   check ${BAD}/unknown_section.yaml)
 rvp_scenario_test(bad.expectation 2 "bad_expectation.yaml:5:5: unknown key 'approx' in expectation"

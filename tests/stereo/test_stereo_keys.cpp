@@ -1,4 +1,4 @@
-// The "stereo" model's keys: thesis defaults, conversion to MatcherParams, clear errors.
+// The "matcher" model's keys: thesis defaults, conversion to MatcherParams, clear errors.
 #include <gtest/gtest.h>
 
 #include "stereo/ref/stereo_keys.h"
@@ -17,7 +17,7 @@ config::Registry registry() {
 TEST(StereoKeys, DefaultsAreTheThesisConstants) {
     const config::Registry r = registry();
     const config::Settings settings(r);
-    const MatcherParams p = matcher_params_from(settings.section("stereo"));
+    const MatcherParams p = matcher_params_from(settings.section("matcher"));
     const MatcherParams thesis;
     EXPECT_EQ(p.vertical_tolerance, 20);
     EXPECT_EQ(p.vertical_mode, VerticalToleranceMode::PlusMinus);
@@ -40,13 +40,13 @@ TEST(StereoKeys, OverridesReachTheParams) {
     const config::Registry r = registry();
     config::Settings settings(r);
     const config::Origin origin{"scenario.yaml", 7, 3};
-    settings.set("stereo", "vertical_mode", "band", origin);
-    settings.set("stereo", "intensity", "sum_rgb", origin);
-    settings.set("stereo", "intensity_scale", "8bit", origin);
-    settings.set("stereo", "iterations", "25", origin);
-    settings.set("stereo", "uniqueness", "false", origin);
-    settings.set("stereo", "epipolar_limit", "1.5", origin);
-    const MatcherParams p = matcher_params_from(settings.section("stereo"));
+    settings.set("matcher", "vertical_mode", "band", origin);
+    settings.set("matcher", "intensity", "sum_rgb", origin);
+    settings.set("matcher", "intensity_scale", "8bit", origin);
+    settings.set("matcher", "iterations", "25", origin);
+    settings.set("matcher", "uniqueness", "false", origin);
+    settings.set("matcher", "epipolar_limit", "1.5", origin);
+    const MatcherParams p = matcher_params_from(settings.section("matcher"));
     EXPECT_EQ(p.vertical_mode, VerticalToleranceMode::Band);
     EXPECT_EQ(p.intensity, Intensity::SumRgb);
     EXPECT_EQ(p.scale, IntensityScale::EightBit);
@@ -60,15 +60,15 @@ TEST(StereoKeys, BadValuesNameTheLocationAndWhatIsAllowed) {
     config::Settings settings(r);
     const config::Origin origin{"scenario.yaml", 12, 5};
     try {
-        settings.set("stereo", "intensity", "blue", origin);
+        settings.set("matcher", "intensity", "blue", origin);
         ADD_FAILURE() << "blue accepted";
     } catch (const config::Error& e) {
         EXPECT_NE(std::string(e.what()).find("green"), std::string::npos) << e.what();
         EXPECT_EQ(e.origin().line, 12);
     }
-    settings.set("stereo", "window", "4", origin);
+    settings.set("matcher", "window", "4", origin);
     try {
-        matcher_params_from(settings.section("stereo"));
+        matcher_params_from(settings.section("matcher"));
         ADD_FAILURE() << "even window accepted";
     } catch (const config::Error& e) {
         EXPECT_EQ(e.origin().line, 12);

@@ -15,7 +15,10 @@
 #include "common/input_error.h"
 #include "common/log.h"
 #include "common/run_control.h"
+#include "ekf/ref/ekf_keys.h"
 #include "gdb/gdb_server.h"
+#include "harris/ref/harris_keys.h"
+#include "stereo/ref/stereo_keys.h"
 #include "vp/platform/soc.h"
 #include "vp/scenario/scenario.h"
 
@@ -34,9 +37,13 @@ std::string firmware_dir() {
 
 namespace {
 
+// Every key robot-vp knows: the SoC's models and the reference pipeline's stages.
 config::Registry platform_registry() {
     config::Registry registry;
     Soc::declare(registry);
+    registry.add(harris::harris_config_spec());
+    registry.add(stereo::stereo_config_spec());
+    registry.add(ekf::ekf_config_spec());
     return registry;
 }
 
@@ -109,6 +116,11 @@ int run(const RunOptions& options) {
         return BadInput;
     }
     if (options.seed >= 0) scenario.seed = static_cast<std::uint64_t>(options.seed);
+    if (scenario.firmware.empty()) {
+        print_error(scenario.file + ":1:1: missing required key 'firmware' (robot-vp run needs a firmware; "
+                    "robot-vp replay runs the reference pipeline without one)");
+        return BadInput;
+    }
     if (options.show_config) {
         show_config(scenario, settings);
         return Pass;
@@ -233,6 +245,30 @@ int run(const RunOptions& options) {
                 expectations.size(), (out / "report.json").string().c_str());
     std::fflush(stdout);
     return code;
+}
+
+int replay(const replay::Options& options) {
+    const config::Registry registry = platform_registry();
+    try {
+        const replay::Result r = replay::run(options, registry);
+        const auto& m = r.report["metrics"]["replay"];
+        std::printf("robot-vp: replay %s: %d frames; corners left %s right %s; matched %s; triangulated %s\n",
+                    r.report["source"]["name"].get<std::string>().c_str(), m["frames"].get<int>(),
+                    m["corners_left"].dump().c_str(), m["corners_right"].dump().c_str(), m["matched"].dump().c_str(),
+                    m["triangulated"].dump().c_str());
+        for (const auto& e : r.report["expectations"])
+            std::printf("  %s  %s (value: %s)\n", e["verdict"] == "pass" ? "PASS" : "FAIL",
+                        e["expectation"].get<std::string>().c_str(), e["value"].dump().c_str());
+        std::printf("robot-vp: %zu/%zu expectations hold; report %s/report.json\n",
+                    r.report["expectations"].size() - r.failed_expectations, r.report["expectations"].size(),
+                    r.out_dir.c_str());
+        return r.failed_expectations ? ExpectationFailed : Pass;
+    } catch (const config::Error& e) {
+        print_error(e.what());
+    } catch (const InputError& e) {
+        print_error(e.what());
+    }
+    return BadInput;
 }
 
 int check(const std::vector<std::string>& files) {

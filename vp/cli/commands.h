@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "vp/replay/replay.h"
+
 namespace rvp::cli {
 
 enum ExitCode { Pass = 0, ExpectationFailed = 1, BadInput = 2, SimulationError = 3 };
@@ -20,6 +22,7 @@ struct RunOptions {
 };
 
 int run(const RunOptions& options);
+int replay(const replay::Options& options);
 int check(const std::vector<std::string>& files);
 int list(const std::string& model);
 

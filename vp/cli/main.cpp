@@ -50,6 +50,19 @@ int sc_main(int argc, char* argv[]) {
     run_cmd->add_flag("--show-config", run.show_config,
                       "Print the effective configuration (defaults, file, --set) and exit");
 
+    rvp::replay::Options replay;
+    auto* replay_cmd = app.add_subcommand(
+        "replay", "Run the reference pipeline (Harris, matching, triangulation, EKF) on a frame sequence, no SoC");
+    replay_cmd->add_option("source", replay.source, "A scenario with a world, or a directory of left*/right* images")
+        ->required();
+    replay_cmd->add_option("--set", replay.sets, "Override a key: MODEL.KEY=VALUE")->expected(1)->take_all();
+    replay_cmd->add_option("--calibration", replay.calibration,
+                           "Calibration file(s) for a directory source (OpenCV YAML/XML: M1 D1 M2 D2 R T)")
+        ->expected(1)
+        ->take_all();
+    replay_cmd->add_option("--out", replay.out_dir, "Output directory (default out/<name>)");
+    replay_cmd->add_flag("!--no-overlays", replay.overlays, "Do not write the per-frame overlay PNGs");
+
     std::vector<std::string> check_files;
     auto* check_cmd = app.add_subcommand("check", "Validate scenario files without running them");
     check_cmd->add_option("files", check_files, "Scenario files")->required();
@@ -70,6 +83,7 @@ int sc_main(int argc, char* argv[]) {
     }
 
     if (*run_cmd) return rvp::cli::run(run);
+    if (*replay_cmd) return rvp::cli::replay(replay);
     if (*check_cmd) return rvp::cli::check(check_files);
     if (*list_cmd) return rvp::cli::list(list_model);
     return 2;

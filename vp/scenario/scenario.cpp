@@ -23,8 +23,9 @@ const char* op_name(Expectation::Op op) {
 }
 
 const std::vector<std::string>& scenario_keys() {
-    static const std::vector<std::string> keys = {"name",       "description", "seed", "firmware",
-                                                  "time_limit", "expect"};
+    static const std::vector<std::string> keys = {"name",   "description", "seed",       "firmware",
+                                                  "time_limit", "expect", "world", "trajectory",
+                                                  "stereo"};
     return keys;
 }
 
@@ -185,6 +186,7 @@ void apply_override(Scenario& s, config::Settings& settings, const std::string& 
 Scenario load_scenario(const std::string& path, config::Settings& settings,
                        const std::vector<std::string>& overrides, const std::string& firmware_dir) {
     Scenario s;
+    YAML::Node root;
     s.file = path;
     s.directory = fs::path(path).parent_path().string();
     if (s.directory.empty()) s.directory = ".";
@@ -193,21 +195,21 @@ Scenario load_scenario(const std::string& path, config::Settings& settings,
         if (!probe) throw Error(Origin{path, 0, 0}, "cannot open scenario file");
     }
     try {
-        s.root = YAML::LoadFile(path);
+        root = YAML::LoadFile(path);
     } catch (const YAML::ParserException& e) {
         throw Error(Origin{path, e.mark.line + 1, e.mark.column + 1}, "malformed YAML: " + e.msg);
     } catch (const YAML::Exception& e) {
         throw Error(Origin{path, 0, 0}, std::string("cannot read YAML: ") + e.what());
     }
-    if (!s.root.IsMap())
-        throw Error(origin_of(path, s.root), "a scenario is a mapping of keys (name, firmware, ...)");
+    if (!root.IsMap())
+        throw Error(origin_of(path, root), "a scenario is a mapping of keys (name, firmware, ...)");
 
     std::vector<std::string> allowed = scenario_keys();
     for (const auto& m : settings.registry().model_names()) allowed.push_back(m);
 
-    bool has_name = false, has_firmware = false;
+    bool has_name = false, has_scene = false;
     s.time_limit_ps = 1000000000000LL;  // 1 s of simulated time unless the scenario says otherwise
-    for (const auto& kv : s.root) {
+    for (const auto& kv : root) {
         const std::string key = kv.first.as<std::string>();
         const Origin at = origin_of(path, kv.first);
         const YAML::Node& v = kv.second;
@@ -222,8 +224,10 @@ Scenario load_scenario(const std::string& path, config::Settings& settings,
             s.time_limit_ps = parse_limit(scalar(path, v, "time_limit"), origin_of(path, v));
         } else if (key == "firmware") {
             s.firmware = scalar(path, v, "firmware");
-            s.firmware_path = resolve_firmware(s.firmware, s.directory, firmware_dir, origin_of(path, v));
-            has_firmware = true;
+            if (!firmware_dir.empty())
+                s.firmware_path = resolve_firmware(s.firmware, s.directory, firmware_dir, origin_of(path, v));
+        } else if (key == "world" || key == "trajectory" || key == "stereo") {
+            has_scene = true;
         } else if (key == "expect") {
             if (!v.IsSequence()) throw Error(origin_of(path, v), "expect is a list of expectations");
             for (const auto& item : v) s.expect.push_back(parse_expectation(path, item));
@@ -244,7 +248,7 @@ Scenario load_scenario(const std::string& path, config::Settings& settings,
         }
     }
     if (!has_name) throw Error(Origin{path, 1, 1}, "missing required key 'name'");
-    if (!has_firmware) throw Error(Origin{path, 1, 1}, "missing required key 'firmware'");
+    if (has_scene) s.scene = std::make_shared<const world::Scene>(world::load_scene(root, path));
     for (const auto& item : overrides) apply_override(s, settings, item, firmware_dir);
     return s;
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "vp/config/config.h"
+#include "vp/world/scene.h"
 
 namespace rvp {
 
@@ -37,7 +39,8 @@ struct Scenario {
     std::string firmware_path;  // resolved ELF path
     std::int64_t time_limit_ps = 0;
     std::vector<Expectation> expect;
-    YAML::Node root;            // the whole document, for sections read by other parts (world, ...)
+    // The rendered world: world:, trajectory: and stereo: sections (absent when the file has none).
+    std::shared_ptr<const world::Scene> scene;
 };
 
 // Top-level keys that are not model names.
@@ -45,7 +48,8 @@ const std::vector<std::string>& scenario_keys();
 
 // Parses the file, applies it to `settings`, then applies `overrides` ("key=value", as --set gives
 // them; a key is "model.key" or one of seed, time_limit, firmware). `firmware_dir` is where
-// program names (no '/' and no ".elf") are found.
+// program names (no '/' and no ".elf") are found; with an empty `firmware_dir` the firmware is not
+// resolved (replay needs none). `firmware` is optional here: `run` needs it, `replay` does not.
 Scenario load_scenario(const std::string& path, config::Settings& settings,
                        const std::vector<std::string>& overrides, const std::string& firmware_dir);
 

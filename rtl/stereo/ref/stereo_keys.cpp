@@ -8,7 +8,7 @@ using rvp::config::Kind;
 
 rvp::config::ModelSpec stereo_config_spec() {
     rvp::config::ModelSpec spec;
-    spec.name = "stereo";
+    spec.name = "matcher";
     spec.doc = "Barnard-Thompson relaxation matcher of left/right Harris corners (thesis ch. 3)";
     spec.keys = {
         {"vertical_tolerance", Kind::Integer, "20", "0", "480", {},

@@ -1,4 +1,4 @@
-// Scenario keys of the stereo matcher (model "stereo"): every constant of digest section 3, with
+// Scenario keys of the stereo matcher (model "matcher"; the scenario's `stereo:` section is the camera rig): every constant of digest section 3, with
 // the thesis's values as defaults, and the conversion to the library's parameter struct.
 #pragma once
 
@@ -9,7 +9,7 @@ namespace rvp::stereo {
 
 rvp::config::ModelSpec stereo_config_spec();
 
-// Reads a "stereo" section; throws rvp::config::Error at the key's origin when the combination is
+// Reads a "matcher" section; throws rvp::config::Error at the key's origin when the combination is
 // meaningless (e.g. an even window).
 MatcherParams matcher_params_from(const rvp::config::Section& section);
 

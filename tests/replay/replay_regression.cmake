@@ -1,0 +1,13 @@
+# Runs `robot-vp replay` and compares its report with the golden file (compare_replay.py).
+#   cmake -DROBOT_VP=... -DARGS=<;-list> -DOUT=dir -DGOLDEN=file -DCOMPARE=compare_replay.py -DEXIT=code -P ...
+execute_process(COMMAND ${ROBOT_VP} replay ${ARGS} --out ${OUT} RESULT_VARIABLE code
+                OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 900)
+if(NOT code STREQUAL "${EXIT}")
+  message(FATAL_ERROR "robot-vp replay exited with ${code}, expected ${EXIT}\n${out}${err}")
+endif()
+execute_process(COMMAND /usr/bin/python3 ${COMPARE} ${GOLDEN} ${OUT}/report.json RESULT_VARIABLE code
+                OUTPUT_VARIABLE cmp ERROR_VARIABLE cmp_err)
+if(NOT code EQUAL 0)
+  message(FATAL_ERROR "${cmp}${cmp_err}")
+endif()
+message(STATUS "${out}${cmp}")

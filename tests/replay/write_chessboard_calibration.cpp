@@ -1,0 +1,18 @@
+// Fixture for the replay regression on the real chessboard pairs: shared/data has intrinsics but
+// no extrinsics, so the stereo tests' estimate (cv::stereoCalibrate on the 13 boards) is written to
+// the file given as argument, for `robot-vp replay --calibration`.
+#include <cstdio>
+
+#include "chessboard_pairs.h"
+
+int main(int argc, char* argv[]) {
+    if (argc != 2) {
+        std::fprintf(stderr, "usage: %s OUT.yml\n", argv[0]);
+        return 2;
+    }
+    double rms = 0;
+    const auto& calibration = rvp::stereo::testing::estimated_calibration(&rms);
+    rvp::stereo::save_stereo_calibration(calibration, argv[1]);
+    std::printf("stereo calibration from the chessboards: %.3f px RMS -> %s\n", rms, argv[1]);
+    return 0;
+}

@@ -1,0 +1,351 @@
+#include "vp/replay/replay.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "common/input_error.h"
+#include "ekf/ref/camera_measurement.h"
+#include "ekf/ref/ekf.h"
+#include "ekf/ref/ekf_keys.h"
+#include "harris/ref/harris_keys.h"
+#include "harris/ref/harris_ref.h"
+#include "stereo/ref/calibration.h"
+#include "stereo/ref/stereo_keys.h"
+#include "stereo/ref/stereo_matcher.h"
+#include "stereo/ref/triangulation.h"
+#include "vp/scenario/scenario.h"
+#include "vp/world/renderer.h"
+
+namespace rvp::replay {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// Where a designed corner of the world must appear for a triangulated point to count as it: the
+// Harris cores report integer pixels, so a found corner lies within about a pixel of the true one.
+constexpr double kCornerMatchPx = 2.0;
+
+struct Sequence {
+    std::string name;
+    std::vector<Expectation> expect;
+    int frames = 0;
+    std::function<world::StereoFrame(int)> frame;
+    stereo::StereoCalibration calibration;
+    bool has_extrinsics = true;
+    std::shared_ptr<const world::Scene> scene;   // ground truth, for rendered sequences
+    std::shared_ptr<const world::Renderer> renderer;
+    ekf::CameraMount mount;
+};
+
+stereo::StereoCalibration calibration_of(const world::StereoRig& rig) {
+    auto intrinsics = [](const world::CameraModel& c) {
+        stereo::CameraIntrinsics i;
+        i.fx = c.fx, i.fy = c.fy, i.cx = c.cx, i.cy = c.cy, i.skew = c.skew;
+        i.k1 = c.kc[0], i.k2 = c.kc[1], i.p1 = c.kc[2], i.p2 = c.kc[3], i.k3 = c.kc[4];
+        return i;
+    };
+    stereo::StereoCalibration cal;
+    cal.left = intrinsics(rig.left);
+    cal.right = intrinsics(rig.right);
+    cal.R = rig.R;
+    cal.T = rig.T;
+    cal.image_width = rig.left.width;
+    cal.image_height = rig.left.height;
+    return cal;
+}
+
+bool is_image(const fs::path& p) {
+    std::string ext = p.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".ppm" || ext == ".tif";
+}
+
+// left<suffix> pairs with right<suffix> (left01.jpg / right01.jpg, left_3.png / right_3.png).
+Sequence directory_sequence(const std::string& dir, const std::vector<std::string>& calibration_files) {
+    std::map<std::string, fs::path> lefts, rights;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+        if (!entry.is_regular_file() || !is_image(entry.path())) continue;
+        const std::string name = entry.path().filename().string();
+        if (name.rfind("left", 0) == 0) lefts[name.substr(4)] = entry.path();
+        else if (name.rfind("right", 0) == 0) rights[name.substr(5)] = entry.path();
+    }
+    if (lefts.empty()) throw InputError(dir + ": no left*.{png,jpg} images found");
+    if (lefts.size() != rights.size())
+        throw InputError(dir + ": " + std::to_string(lefts.size()) + " left images but " +
+                         std::to_string(rights.size()) + " right images");
+    std::vector<std::pair<std::string, std::string>> pairs;
+    for (const auto& [suffix, left] : lefts) {
+        auto right = rights.find(suffix);
+        if (right == rights.end())
+            throw InputError(left.string() + ": no right image right" + suffix + " to pair with");
+        pairs.emplace_back(left.string(), right->second.string());
+    }
+    if (calibration_files.empty())
+        throw InputError(dir + ": an image directory needs --calibration FILE (OpenCV YAML/XML with M1 D1 M2 D2 R T)");
+    Sequence s;
+    s.name = fs::path(dir).filename().string();
+    if (s.name.empty()) s.name = fs::path(dir).parent_path().filename().string();
+    s.calibration = stereo::load_stereo_calibration(calibration_files);
+    s.frames = static_cast<int>(pairs.size());
+    const int width = s.calibration.image_width, height = s.calibration.image_height;
+    s.frame = [pairs, width, height](int k) {
+        world::StereoFrame f{read_image555(pairs[k].first), read_image555(pairs[k].second)};
+        for (const auto* p : {&pairs[k].first, &pairs[k].second}) {
+            const Image555& img = p == &pairs[k].first ? f.left : f.right;
+            if (img.width != width || img.height != height)
+                throw InputError(*p + ": image is " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                                 ", the calibration is for " + std::to_string(width) + "x" + std::to_string(height));
+        }
+        return f;
+    };
+    return s;
+}
+
+nlohmann::ordered_json pose_json(double x, double y, double heading) {
+    return {{"x_mm", x}, {"y_mm", y}, {"heading_rad", heading}};
+}
+
+// Left image with corners (green), matches (yellow lines to the right image's corner) and the map's
+// landmarks projected back (red crosses), right image beside it with its corners (cyan).
+void write_overlay(const std::string& path, const world::StereoFrame& f,
+                   const std::vector<harris::Corner>& left, const std::vector<harris::Corner>& right,
+                   const stereo::MatchResult& matches, const std::vector<cv::Point2d>& landmarks) {
+    cv::Mat l = to_bgr(f.left), r = to_bgr(f.right), canvas;
+    cv::hconcat(l, r, canvas);
+    const int offset = l.cols;
+    for (const auto& c : left) cv::circle(canvas, {c.x, c.y}, 3, {0, 255, 0}, 1, cv::LINE_AA);
+    for (const auto& c : right) cv::circle(canvas, {c.x + offset, c.y}, 3, {255, 255, 0}, 1, cv::LINE_AA);
+    for (const auto& m : matches.matches)
+        cv::line(canvas, {left[m.left].x, left[m.left].y}, {right[m.right].x + offset, right[m.right].y},
+                 {0, 220, 255}, 1, cv::LINE_AA);
+    for (const auto& p : landmarks)
+        cv::drawMarker(canvas, cv::Point(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))),
+                       {0, 0, 255}, cv::MARKER_CROSS, 8, 1);
+    if (!cv::imwrite(path, canvas)) throw InputError(path + ": cannot write overlay image");
+}
+
+struct Summary {
+    double min = 1e300, max = -1e300, sum = 0;
+    int n = 0;
+    void add(double v) { min = std::min(min, v), max = std::max(max, v), sum += v, ++n; }
+    nlohmann::ordered_json json() const {
+        if (!n) return nullptr;
+        return {{"min", min}, {"mean", sum / n}, {"max", max}};
+    }
+};
+
+}  // namespace
+
+Result run(const Options& options, const config::Registry& registry) {
+    config::Settings settings(registry);
+    Sequence seq;
+    std::uint64_t seed = 1;
+    if (fs::is_directory(options.source)) {
+        for (const auto& item : options.sets) {
+            const auto eq = item.find('='), dot = item.find('.');
+            const config::Origin origin{"--set " + item, 0, 0};
+            if (eq == std::string::npos || dot == std::string::npos || dot > eq)
+                throw config::Error(origin, "expected MODEL.KEY=VALUE (e.g. harris.threshold=6000)");
+            settings.set(item.substr(0, dot), item.substr(dot + 1, eq - dot - 1), item.substr(eq + 1), origin);
+        }
+        seq = directory_sequence(options.source, options.calibration);
+    } else {
+        const Scenario scenario = load_scenario(options.source, settings, options.sets, "");
+        if (!scenario.scene)
+            throw config::Error({options.source, 1, 1},
+                                "replay needs a rendered world: the scenario has no world:, trajectory: and stereo:");
+        seq.name = scenario.name;
+        seq.expect = scenario.expect;
+        seed = scenario.seed;
+        seq.scene = scenario.scene;
+        seq.frames = scenario.scene->trajectory.frame_count();
+        seq.calibration = calibration_of(scenario.scene->rig);
+        seq.mount = {scenario.scene->rig.mount.forward, scenario.scene->rig.mount.left,
+                     scenario.scene->rig.mount.height};
+        auto renderer = std::make_shared<const world::Renderer>(scenario.scene->world, scenario.scene->rig, seed, 2);
+        auto scene = scenario.scene;
+        seq.renderer = renderer;
+        seq.frame = [renderer, scene](int k) {
+            return renderer->render_pair(scene->trajectory.pose_at_frame(k), static_cast<std::uint64_t>(k));
+        };
+    }
+
+    const harris::HarrisParams harris_params = harris::harris_params_from(settings.section("harris"));
+    const stereo::MatcherParams matcher_params = stereo::matcher_params_from(settings.section("matcher"));
+    ekf::EkfParams ekf_params = ekf::ekf_params_from(settings.section("ekf"));
+    if (!seq.scene) seq.mount = ekf::camera_mount_from(settings.section("ekf"));
+    ekf::Ekf<double> filter(ekf_params);
+    const stereo::Rig<double> rig = stereo::make_rig<double>(seq.calibration);
+
+    const std::string out = options.out_dir.empty() ? (fs::path("out") / seq.name).string() : options.out_dir;
+    fs::create_directories(fs::path(out) / "frames");
+
+    nlohmann::ordered_json frames = nlohmann::ordered_json::array();
+    nlohmann::ordered_json host_frames = nlohmann::ordered_json::array();
+    Summary corners_left, corners_right, matched, triangulated, corner_error, pose_error;
+    int designed_found = 0, designed_visible = 0;
+    const auto wall_start = Clock::now();
+    for (int k = 0; k < seq.frames; ++k) {
+        const auto t0 = Clock::now();
+        const world::StereoFrame f = seq.frame(k);
+        const auto t_frame = Clock::now();
+        const harris::HarrisFrameResult hl = harris::detect_corners(f.left, harris_params);
+        const harris::HarrisFrameResult hr = harris::detect_corners(f.right, harris_params);
+        const auto t_harris = Clock::now();
+        std::vector<stereo::Corner> cl, cr;
+        for (const auto& c : hl.corners) cl.push_back({c.x, c.y, c.response});
+        for (const auto& c : hr.corners) cr.push_back({c.x, c.y, c.response});
+        const stereo::MatchResult m = stereo::match_corners(f.left, f.right, cl, cr, matcher_params, &seq.calibration);
+        const auto t_match = Clock::now();
+
+        std::vector<ekf::Observation<double>> observations;
+        nlohmann::ordered_json points = nlohmann::ordered_json::array();
+        std::vector<std::pair<Eigen::Vector3d, Eigen::Vector2d>> camera_points;  // point, left pixel
+        for (const auto& match : m.matches) {
+            const auto t = stereo::triangulate_pixels<double>(rig, cl[match.left].x, cl[match.left].y,
+                                                               cr[match.right].x, cr[match.right].y);
+            if (!t.valid) continue;
+            camera_points.emplace_back(t.point, Eigen::Vector2d(cl[match.left].x, cl[match.left].y));
+            points.push_back({{"left_px", {cl[match.left].x, cl[match.left].y}},
+                              {"xyz_mm", {t.point.x(), t.point.y(), t.point.z()}},
+                              {"ray_gap_mm", t.gap}});
+            observations.push_back(
+                ekf::camera_point_to_observation(ekf::CameraPoint<double>{t.point.x(), t.point.y(), t.point.z()}, seq.mount));
+        }
+        const auto t_tri = Clock::now();
+
+        // Known motion between frames (the thesis's experiment supplied it); a directory has none.
+        if (k > 0 && seq.scene) {
+            const auto motion = seq.scene->trajectory.motion_between(k - 1, k);
+            filter.predict(motion.u_r, motion.u_beta);
+        }
+        const auto outcomes = filter.update(observations);
+        const auto t_ekf = Clock::now();
+        std::map<std::string, int> outcome_counts;
+        for (const auto& o : outcomes) ++outcome_counts[ekf::outcome_name(o.kind)];
+
+        const ekf::Pose<double> est = filter.pose();
+        nlohmann::ordered_json frame = {{"frame", k},
+                                        {"corners_left", hl.corners.size()},
+                                        {"corners_right", hr.corners.size()},
+                                        {"matched", m.matches.size()},
+                                        {"triangulated", observations.size()},
+                                        {"ekf_outcomes", outcome_counts},
+                                        {"landmarks", filter.landmark_count()},
+                                        {"pose", pose_json(est.x(), est.y(), est.r_beta)}};
+        corners_left.add(static_cast<double>(hl.corners.size()));
+        corners_right.add(static_cast<double>(hr.corners.size()));
+        matched.add(static_cast<double>(m.matches.size()));
+        triangulated.add(static_cast<double>(observations.size()));
+
+        std::vector<cv::Point2d> landmark_pixels;
+        if (seq.scene) {
+            const world::Pose2 truth = seq.scene->trajectory.pose_at_frame(k);
+            frame["true_pose"] = pose_json(truth.x, truth.y, truth.heading);
+            const double err = std::hypot(est.x() - truth.x, est.y() - truth.y);
+            frame["pose_error_mm"] = err;
+            pose_error.add(err);
+            // Designed corners against the triangulated points seen at their pixels.
+            const world::Renderer& truth_view = *seq.renderer;
+            const world::RigidTransform cam_to_world = truth_view.camera_to_world(truth, world::Side::Left);
+            nlohmann::ordered_json found = nlohmann::ordered_json::array();
+            for (const auto& view : truth_view.visible_corners(truth, world::Side::Left, 3.0)) {
+                ++designed_visible;
+                const auto& corner = seq.scene->world->designed_corners()[view.corner];
+                const std::pair<Eigen::Vector3d, Eigen::Vector2d>* best = nullptr;
+                double best_px = kCornerMatchPx;
+                for (const auto& cp : camera_points) {
+                    const double d = (cp.second - view.pixel).norm();
+                    if (d <= best_px) best_px = d, best = &cp;
+                }
+                if (!best) continue;
+                ++designed_found;
+                const double e = (cam_to_world.apply(best->first) - corner.position).norm();
+                corner_error.add(e);
+                found.push_back({{"corner", corner.name}, {"error_mm", e}});
+            }
+            frame["designed_corners"] = found;
+            const world::RigidTransform world_to_cam = cam_to_world.inverse();
+            for (int i = 0; i < filter.landmark_count(); ++i) {
+                const auto xyz = filter.landmark_xyz(i);  // map frame = world frame (start at origin)
+                const Eigen::Vector3d in_cam = world_to_cam.apply(Eigen::Vector3d(xyz[0], xyz[1], xyz[2]));
+                if (in_cam.z() > 0) {
+                    const Eigen::Vector2d px = seq.scene->rig.left.project(in_cam);
+                    landmark_pixels.emplace_back(px.x(), px.y());
+                }
+            }
+        }
+        frame["points"] = points;
+        frames.push_back(frame);
+        if (options.overlays) {
+            char name[32];
+            std::snprintf(name, sizeof name, "frame_%04d.png", k);
+            write_overlay((fs::path(out) / "frames" / name).string(), f, hl.corners, hr.corners, m, landmark_pixels);
+        }
+        auto ms = [](Clock::time_point a, Clock::time_point b) {
+            return std::chrono::duration<double, std::milli>(b - a).count();
+        };
+        host_frames.push_back({{"frame", k}, {"source_ms", ms(t0, t_frame)}, {"harris_ms", ms(t_frame, t_harris)},
+                               {"match_ms", ms(t_harris, t_match)}, {"triangulate_ms", ms(t_match, t_tri)},
+                               {"ekf_ms", ms(t_tri, t_ekf)}});
+    }
+
+    nlohmann::ordered_json replay = {{"frames", seq.frames},
+                                     {"corners_left", corners_left.json()},
+                                     {"corners_right", corners_right.json()},
+                                     {"matched", matched.json()},
+                                     {"triangulated", triangulated.json()},
+                                     {"landmarks", filter.landmark_count()}};
+    if (seq.scene) {
+        replay["designed_corners_visible"] = designed_visible;
+        replay["designed_corners_found"] = designed_found;
+        replay["designed_corner_error_mm"] = corner_error.json();
+        replay["pose_error_mm"] = pose_error.json();
+        replay["final_pose_error_mm"] = frames.empty() ? nlohmann::ordered_json(nullptr) : frames.back()["pose_error_mm"];
+    }
+    nlohmann::ordered_json metrics = {{"replay", replay}};
+
+    Result result;
+    result.out_dir = out;
+    nlohmann::ordered_json expectations = nlohmann::ordered_json::array();
+    for (const Expectation& e : seq.expect) {
+        nlohmann::ordered_json value;
+        const bool pass = evaluate(e, metrics, value);
+        result.failed_expectations += pass ? 0 : 1;
+        expectations.push_back({{"expectation", e.metric + " " + op_name(e.op) + " " + e.text},
+                                {"where", e.origin.where()},
+                                {"value", value},
+                                {"verdict", pass ? "pass" : "fail"}});
+    }
+    nlohmann::ordered_json config = nlohmann::ordered_json::object();
+    for (const char* model : {"harris", "matcher", "ekf"}) {
+        const config::ModelSpec* spec = registry.model(model);
+        nlohmann::ordered_json keys = nlohmann::ordered_json::object();
+        for (const auto& key : spec->keys) keys[key.name] = config::format_value(key, settings.at(model, key.name).value);
+        config[model] = keys;
+    }
+    const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+    result.report = {{"source", {{"name", seq.name}, {"path", options.source}, {"seed", seed}}},
+                     {"config", config},
+                     {"metrics", metrics},
+                     {"frames", frames},
+                     {"expectations", expectations},
+                     {"verdict", result.failed_expectations ? "fail" : "pass"},
+                     {"host", {{"wall_time_s", wall}, {"frames", host_frames}}}};
+    std::ofstream file(fs::path(out) / "report.json");
+    if (!file) throw InputError((fs::path(out) / "report.json").string() + ": cannot write");
+    file << result.report.dump(2) << "\n";
+    return result;
+}
+
+}  // namespace rvp::replay

@@ -1,0 +1,32 @@
+// `robot-vp replay`: the reference pipeline (Harris + NMS, Barnard-Thompson matching,
+// triangulation, EKF-SLAM) over a frame sequence, without the SoC. The sequence is a scenario's
+// rendered world (with ground truth) or a directory of real image pairs with a calibration.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "vp/config/config.h"
+
+namespace rvp::replay {
+
+struct Options {
+    std::string source;                    // scenario file or image directory
+    std::vector<std::string> sets;         // MODEL.KEY=VALUE overrides
+    std::vector<std::string> calibration;  // calibration files for a directory source
+    std::string out_dir;                   // default out/<name>
+    bool overlays = true;                  // one PNG per frame
+};
+
+struct Result {
+    nlohmann::ordered_json report;  // written to out_dir/report.json (host section included)
+    int failed_expectations = 0;
+    std::string out_dir;
+};
+
+// Throws config::Error / rvp::InputError for bad input (the CLI maps them to exit code 2).
+Result run(const Options& options, const config::Registry& registry);
+
+}  // namespace rvp::replay
