@@ -5,6 +5,12 @@
 name: door_approach
 description: door seen from 2560 mm down to 2420 mm, known motion, reference pipeline
 seed: 1
+
+# World frame: x, y on the floor, z up, mm. The robot starts at the origin heading along +x; the
+# wall with the door is the plane x = 2560, so the left camera is 2560 mm from it at frame 0 and
+# 2420 mm at frame 7. The camera sits 1630 mm high so both cameras see the door's head (the frame's
+# top corners) as well as the handle; 26 designed corners are in view of both cameras at every
+# frame (frame top 4, upper panels 8, lower panel tops 4, handle 6, light switch 4).
 world:
   background: [70, 70, 70]
   objects:
@@ -53,17 +59,33 @@ stereo:
   noise_sigma: 1.5
   supersample: 2
 
+# The thesis gives no threshold; 5000 (hardware scale) is the largest round value at which the
+# reference finds all 26 designed corners in both cameras at 256 cm and 242 cm.
+harris:
+  threshold: 5000
+# The thesis's R = 50 px leaves the door's inner panel corners unmatched: they look alike and stand
+# 50-85 px apart at 2.42 m, so no neighbour inside 50 px supports the right label (18 of 26 matched
+# at 242 cm with R = 50; --set matcher.neighbour_radius=50 shows it). 80 px covers one panel pitch.
+matcher:
+  neighbour_radius: 80
+
 expect:
-  # The designed door has 26 strong corners in view; the detector finds them plus texture corners.
-  - metric: replay.corners_left.min
-    above: 20
-  - metric: replay.corners_right.min
-    above: 20
+  # The thesis found 25 / 26 corners left and 24 right of 26 expected (section 3.5).
+  - metric: replay.corners_left.mean
+    within: [24, 27]
+  - metric: replay.corners_right.mean
+    within: [23, 27]
   - metric: replay.matched.min
     above: 21
-  # Midpoint triangulation of integer-pixel corners: one pixel of disparity is about 64 mm of depth
-  # at 2.4 m (digest 4.3), so a found designed corner must lie within 100 mm of its true position.
+  # Every designed corner in view (26 x 8 = 208) should be found within 3 px by a triangulated point.
+  - metric: replay.designed_corners_found
+    above: 200
+  # Midpoint triangulation of integer-pixel corners: one pixel of disparity is 72 mm of depth at
+  # 2.56 m (Z^2 / (f B) = 2560^2 / (766 * 119)), and the Harris maxima of the left and right views of
+  # a corner can sit a pixel apart, so no found corner may be off by more than two pixels' worth.
   - metric: replay.designed_corner_error_mm.max
-    below: 100
+    below: 150
+  - metric: replay.designed_corner_error_mm.mean
+    below: 50
   - metric: replay.final_pose_error_mm
     below: 50

@@ -84,7 +84,8 @@ cv::Mat grey(const rvp::Image555& image) {
 
 TEST(WorldDoor, RenderedImagesHaveStrongCornersAtTheDesignedCorners) {
     // Strongest Harris corners of each rendered image (OpenCV's detector, not the project's):
-    // every designed corner in view has one within 2 px, and few strong corners lie elsewhere.
+    // every designed corner in view has one within 1 px after sub-pixel refinement, and few
+    // strong corners lie elsewhere.
     const Scene s = test_util::door_scene();
     Renderer r(s.world, s.rig, 1);
     for (int k : {0, 7}) {
@@ -93,6 +94,10 @@ TEST(WorldDoor, RenderedImagesHaveStrongCornersAtTheDesignedCorners) {
             const cv::Mat g = grey(r.render(pose, side, k));
             std::vector<cv::Point2f> found;
             cv::goodFeaturesToTrack(g, found, 200, 0.05, 6, cv::noArray(), 5, true, 0.06);
+            // Harris maxima sit a pixel or two inside a corner; the gradient-orthogonality
+            // refinement finds the corner itself.
+            cv::cornerSubPix(g, found, cv::Size(4, 4), cv::Size(-1, -1),
+                             cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 40, 0.01));
             const auto views = r.visible_corners(pose, side, kMargin);
             int stray = 0;
             for (const cv::Point2f& f : found) {
@@ -103,7 +108,7 @@ TEST(WorldDoor, RenderedImagesHaveStrongCornersAtTheDesignedCorners) {
             for (const auto& v : views) {
                 double best = 1e9;
                 for (const cv::Point2f& f : found) best = std::min(best, std::hypot(f.x - v.pixel.x(), f.y - v.pixel.y()));
-                EXPECT_LT(best, 2.0) << s.world->designed_corners()[v.corner].name << " frame " << k << " "
+                EXPECT_LT(best, 1.0) << s.world->designed_corners()[v.corner].name << " frame " << k << " "
                                      << side_name(side);
             }
             EXPECT_LE(stray, 6) << "frame " << k << " " << side_name(side) << ": " << found.size() << " corners";

@@ -2,6 +2,7 @@
 // sampling and image textures.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "vp/world/renderer.h"
@@ -84,6 +85,16 @@ TEST(WorldRender, NearerSurfacesHideFartherOnesAndEmptyRaysShowTheBackground) {
     EXPECT_EQ(image.at(600, static_cast<int>(centre.y())), rvp::Image555::pack(0, 0, 31));
     const auto above = *r.project(Pose2{0, -60, 0}, Side::Left, Eigen::Vector3d(3000, -1000, 2100));
     EXPECT_EQ(image.at(static_cast<int>(above.x()), static_cast<int>(above.y())), rvp::Image555::pack(0, 31, 0));
+    // The same answers from the world's own ray cast.
+    const Eigen::Vector3d eye(0, -60, 1500);
+    const auto box = s.world->cast(eye, Eigen::Vector3d(1, 0.06, 0));
+    ASSERT_TRUE(box);
+    EXPECT_EQ(s.world->surfaces()[box->surface].name.rfind("box1.", 0), 0u) << s.world->surfaces()[box->surface].name;
+    EXPECT_NEAR(box->distance, 1000 * std::hypot(1.0, 0.06), 1e-6);
+    const auto wall = s.world->cast(eye, Eigen::Vector3d(1, -0.3, 0));
+    ASSERT_TRUE(wall);
+    EXPECT_EQ(wall->surface, 0u);
+    EXPECT_FALSE(s.world->cast(eye, Eigen::Vector3d(1, 0, 0.3)));
 }
 
 TEST(WorldRender, BilinearTextureSampling) {
@@ -116,6 +127,36 @@ TEST(WorldRender, ProceduralTexturesAreDeterministicAndSeeded) {
     EXPECT_GT(differ, same);
 }
 
+TEST(WorldRender, BrickAndPosterPatternsPutColoursWhereTheyBelong) {
+    TextureSpec brick;
+    brick.type = "brick";
+    brick.noise = 0;
+    brick.texel_mm = 1;
+    brick.color = {165, 70, 45};
+    const auto b = bake_texture(brick, 460, 150);  // two bricks of 215 + 10 mm joint per course
+    float rgb[3];
+    b->sample(4.5f, 40.0f, rgb);  // in the vertical joint at the start of the bottom course
+    EXPECT_NEAR(rgb[0], brick.mortar[0], 1.0);
+    b->sample(100.0f, 40.0f, rgb);  // inside the first brick
+    EXPECT_NEAR(rgb[0], brick.color[0], 19.0);  // per-brick tone varies by up to 18
+    EXPECT_GT(std::fabs(rgb[1] - brick.mortar[1]), 30.0);
+
+    TextureSpec poster;
+    poster.type = "poster";
+    poster.pattern = "quadrants";
+    poster.noise = 0;
+    poster.cells = {2, 2};
+    poster.colors = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {255, 255, 0}};
+    const auto p = bake_texture(poster, 200, 100);
+    const float expected[4][3] = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {255, 255, 0}};
+    // Top-left, top-right, bottom-left, bottom-right (v is up).
+    const float at[4][2] = {{50, 75}, {150, 75}, {50, 25}, {150, 25}};
+    for (int q = 0; q < 4; ++q) {
+        p->sample(at[q][0], at[q][1], rgb);
+        for (int k = 0; k < 3; ++k) EXPECT_FLOAT_EQ(rgb[k], expected[q][k]) << "quadrant " << q;
+    }
+}
+
 TEST(WorldRender, ImageTextureFromSharedData) {
     // aloeL.jpg resolves through the shared data folder; the poster shows its content.
     const std::string text = test_util::wall_scene(2000, "[0, 0, 0]",
@@ -125,6 +166,36 @@ TEST(WorldRender, ImageTextureFromSharedData) {
     const rvp::Image555 image = Renderer(s.world, s.rig, 1).render(Pose2{}, Side::Left, 0);
     std::set<std::uint16_t> values(image.pixels.begin(), image.pixels.end());
     EXPECT_GT(values.size(), 500u);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(WorldRender, RoomSceneWithEveryObjectKindRenders) {
+    const Scene s = rvp::world::load_scene_file(RVP_SOURCE_DIR "/scenarios/worlds/room.yaml");
+    ASSERT_EQ(s.trajectory.frame_count(), 51);  // 5 s at 10 Hz
+    EXPECT_NEAR(s.trajectory.pose_at_frame(50).heading, -18 * M_PI / 180, 1e-12);
+    Renderer r(s.world, s.rig, 3);
+    const StereoFrame f = r.render_pair(s.trajectory.pose_at_frame(50), 50);
+    // The camera is 400 mm high: the lower half of both images is floor, never background.
+    const auto bg = s.world->background();
+    const std::uint16_t background = rvp::Image555::pack(static_cast<int>(bg[0]) >> 3,
+                                                         static_cast<int>(bg[1]) >> 3,
+                                                         static_cast<int>(bg[2]) >> 3);
+    for (const rvp::Image555* image : {&f.left, &f.right}) {
+        std::set<std::uint16_t> values;
+        for (int y = 240; y < 480; ++y)
+            for (int x = 0; x < 640; ++x) {
+                ASSERT_NE(image->at(x, y), background) << x << "," << y;
+                values.insert(image->at(x, y));
+            }
+        EXPECT_GT(values.size(), 50u);
+    }
+    // The crate's top corners are designed corners of a box.
+    int crate = 0;
+    for (const auto& c : s.world->designed_corners()) crate += c.name.rfind("crate.top.", 0) == 0 ? 1 : 0;
+    EXPECT_EQ(crate, 4);
 }
 
 }  // namespace

@@ -32,8 +32,9 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 // Where a designed corner of the world must appear for a triangulated point to count as it: the
-// Harris cores report integer pixels, so a found corner lies within about a pixel of the true one.
-constexpr double kCornerMatchPx = 2.0;
+// Harris cores report integer pixels, and the response maximum of a corner seen through the 5x5
+// sigma = 1.2 windows sits up to about two pixels inside the geometric corner.
+constexpr double kCornerMatchPx = 3.0;
 
 struct Sequence {
     std::string name;

@@ -18,14 +18,33 @@ std::uint64_t mix64(std::uint64_t z) {
     return z ^ (z >> 31);
 }
 
-double unit_from(std::uint64_t h) { return (static_cast<double>(h >> 11) + 0.5) * (1.0 / 9007199254740992.0); }
+// Standard normal quantiles at (i + 0.5) / 4096: a 12-bit slice of a hash becomes one Gaussian
+// draw with a table lookup (Box-Muller's log/sin/cos cost as much as the rest of a frame).
+const std::vector<float>& normal_quantiles() {
+    static const std::vector<float> table = [] {
+        std::vector<float> t(4096);
+        for (int i = 0; i < 4096; ++i) {
+            const double p = (i + 0.5) / 4096.0;
+            double lo = -10, hi = 10;
+            for (int step = 0; step < 80; ++step) {
+                const double mid = 0.5 * (lo + hi);
+                (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+            }
+            t[i] = static_cast<float>(0.5 * (lo + hi));
+        }
+        return t;
+    }();
+    return table;
+}
 
 // One surface expressed in a camera's frame for one frame, with its screen bound.
 struct CameraSurface {
     const Surface* surface = nullptr;
+    int surface_index = 0;
+    bool polygon_test = false;
     float origin[3], u[3], v[3], n[3];
     float n_dot_origin = 0;
-    float width = 0, height = 0;
+    float u0 = 0, u1 = 0, v0 = 0, v1 = 0;  // the piece's rectangle in surface coordinates
     float x_min = 0, x_max = 0, y_min = 0, y_max = 0;  // bound in normalised undistorted coordinates
 };
 
@@ -116,6 +135,42 @@ const char* side_name(Side side) { return side == Side::Left ? "left" : "right";
 
 Renderer::Renderer(std::shared_ptr<const World> world, StereoRig rig, std::uint64_t seed, int threads)
     : world_(std::move(world)), rig_(std::move(rig)), seed_(seed), threads_(std::max(1, threads)) {
+    for (std::size_t i = 0; i < world_->surfaces().size(); ++i) {
+        const Surface& s = world_->surfaces()[i];
+        bool rectilinear = true;
+        for (std::size_t k = 0; k < s.polygon.size(); ++k) {
+            const Eigen::Vector2d d = s.polygon[(k + 1) % s.polygon.size()] - s.polygon[k];
+            rectilinear = rectilinear && (std::fabs(d.x()) < 1e-9 || std::fabs(d.y()) < 1e-9);
+        }
+        if (s.polygon.empty() || !rectilinear) {
+            pieces_.push_back({i, 0, s.width, 0, s.height, !s.polygon.empty()});
+            continue;
+        }
+        // Grid of the polygon's distinct u and v; per band of v, runs of inside cells.
+        std::vector<double> us, vs;
+        for (const auto& p : s.polygon) {
+            us.push_back(p.x());
+            vs.push_back(p.y());
+        }
+        for (auto* list : {&us, &vs}) {
+            std::sort(list->begin(), list->end());
+            list->erase(std::unique(list->begin(), list->end()), list->end());
+        }
+        for (std::size_t j = 0; j + 1 < vs.size(); ++j) {
+            const double v_mid = 0.5 * (vs[j] + vs[j + 1]);
+            std::size_t run = us.size();
+            for (std::size_t c = 0; c + 1 < us.size(); ++c) {
+                const bool inside = s.contains(0.5 * (us[c] + us[c + 1]), v_mid);
+                if (inside && run == us.size()) run = c;
+                const bool last = c + 2 == us.size();
+                if (run != us.size() && (!inside || last)) {
+                    const std::size_t end = inside ? c + 1 : c;
+                    pieces_.push_back({i, us[run], us[end], vs[j], vs[j + 1], false});
+                    run = us.size();
+                }
+            }
+        }
+    }
     if (threads_ >= 2) {
         std::thread other([&] { right_rays_ = std::make_unique<CameraRays>(rig_.right, rig_.supersample); });
         left_rays_ = std::make_unique<CameraRays>(rig_.left, rig_.supersample);
@@ -166,11 +221,19 @@ Image555 Renderer::render(const Pose2& robot, Side side, std::uint64_t frame) co
     const RigidTransform to_camera = camera_to_world(robot, side).inverse();
 
     std::vector<CameraSurface> surfaces;
-    surfaces.reserve(world_->surfaces().size());
-    for (const Surface& s : world_->surfaces()) {
+    surfaces.reserve(pieces_.size());
+    for (const Piece& piece : pieces_) {
+        const Surface& s = world_->surfaces()[piece.surface];
         CameraSurface cs;
         cs.surface = &s;
-        std::vector<Eigen::Vector3d> outline = s.outline();
+        cs.surface_index = static_cast<int>(piece.surface);
+        cs.polygon_test = piece.polygon_test;
+        std::vector<Eigen::Vector3d> outline;
+        if (piece.polygon_test)
+            outline = s.outline();
+        else
+            outline = {s.point(piece.u0, piece.v0), s.point(piece.u1, piece.v0), s.point(piece.u1, piece.v1),
+                       s.point(piece.u0, piece.v1)};
         for (auto& p : outline) p = to_camera.apply(p);
         if (!screen_bound(outline, cs)) continue;
         const Eigen::Vector3d o = to_camera.apply(s.origin);
@@ -184,8 +247,10 @@ Image555 Renderer::render(const Pose2& robot, Side side, std::uint64_t frame) co
             cs.n[k] = static_cast<float>(n[k]);
         }
         cs.n_dot_origin = static_cast<float>(n.dot(o));
-        cs.width = static_cast<float>(s.width);
-        cs.height = static_cast<float>(s.height);
+        cs.u0 = static_cast<float>(piece.u0);
+        cs.u1 = static_cast<float>(piece.u1);
+        cs.v0 = static_cast<float>(piece.v0);
+        cs.v1 = static_cast<float>(piece.v1);
         surfaces.push_back(cs);
     }
 
@@ -222,10 +287,10 @@ Image555 Renderer::render(const Pose2& robot, Side side, std::uint64_t frame) co
             const float qx = t * dx - cs->origin[0], qy = t * dy - cs->origin[1], qz = t - cs->origin[2];
             const float u = qx * cs->u[0] + qy * cs->u[1] + qz * cs->u[2];
             const float v = qx * cs->v[0] + qy * cs->v[1] + qz * cs->v[2];
-            if (u < 0 || v < 0 || u > cs->width || v > cs->height) continue;
-            if (!cs->surface->polygon.empty() && !cs->surface->contains(u, v)) continue;
+            if (u < cs->u0 || v < cs->v0 || u > cs->u1 || v > cs->v1) continue;
+            if (cs->polygon_test && !cs->surface->contains(u, v)) continue;
             best = cs;
-            best_index = *c;
+            best_index = cs->surface_index;
             best_t = t;
             best_u = u;
             best_v = v;
@@ -281,25 +346,23 @@ Image555 Renderer::render(const Pose2& robot, Side side, std::uint64_t frame) co
             }
     }
 
-    const double sigma = rig_.noise_sigma;
+    const float sigma = static_cast<float>(rig_.noise_sigma);
+    const std::vector<float>& quantiles = normal_quantiles();
     const std::uint64_t stream = mix64(seed_ ^ mix64(frame * 2 + (side == Side::Right ? 1 : 0)));
     Image555 image(width, height);
     for (std::size_t pixel = 0; pixel < pixels; ++pixel) {
-        double value[3] = {colour[pixel * 3], colour[pixel * 3 + 1], colour[pixel * 3 + 2]};
+        float value[3] = {colour[pixel * 3], colour[pixel * 3 + 1], colour[pixel * 3 + 2]};
         if (sigma > 0) {
             // Counter-based: the noise of a pixel depends on seed, frame, camera and position
             // only, never on the order pixels are rendered in.
-            const std::uint64_t h0 = mix64(stream ^ (pixel * 2 + 1));
-            const std::uint64_t h1 = mix64(h0), h2 = mix64(h1), h3 = mix64(h2);
-            const double r0 = std::sqrt(-2 * std::log(unit_from(h0))), a0 = 6.283185307179586 * unit_from(h1);
-            const double r1 = std::sqrt(-2 * std::log(unit_from(h2))), a1 = 6.283185307179586 * unit_from(h3);
-            value[0] += sigma * r0 * std::cos(a0);
-            value[1] += sigma * r0 * std::sin(a0);
-            value[2] += sigma * r1 * std::cos(a1);
+            const std::uint64_t h = mix64(stream ^ pixel);
+            value[0] += sigma * quantiles[h & 4095];
+            value[1] += sigma * quantiles[(h >> 12) & 4095];
+            value[2] += sigma * quantiles[(h >> 24) & 4095];
         }
-        // The sensor's RGB555 mode keeps the top 5 of its 8 bits.
+        // Round to the nearest 8-bit level, then keep the top 5 bits as the sensor's RGB555 mode does.
         int q[3];
-        for (int k = 0; k < 3; ++k) q[k] = static_cast<int>(std::clamp(std::lround(value[k]), 0L, 255L)) >> 3;
+        for (int k = 0; k < 3; ++k) q[k] = static_cast<int>(std::clamp(value[k], 0.0f, 255.0f) + 0.5f) >> 3;
         image.pixels[pixel] = Image555::pack(q[0], q[1], q[2]);
     }
     return image;

@@ -1,7 +1,7 @@
-// Renders both cameras' images of the world from the robot's true pose: per-sample ray / plane
-// intersection over the surfaces a screen tile can see, the calibration's distortion (rays come
-// from inverting it exactly), bilinear texture sampling, optional Gaussian noise from the
-// scenario seed, then quantisation to RGB555 as the OV7720 delivers it.
+// Renders both cameras' images of the world from the robot's true pose: ray / plane intersection
+// over the surfaces a screen tile can see, the calibration's distortion (rays come from inverting
+// it exactly), bilinear texture sampling, sub-pixel rays only on surface boundaries, optional
+// Gaussian noise from the scenario seed, then quantisation to RGB555 as the OV7720 delivers it.
 #pragma once
 
 #include <cstdint>
@@ -57,6 +57,15 @@ public:
 
 private:
     struct CameraRays;
+    // A rectangle of one surface's (u, v) region: polygons with only axis-parallel edges are cut
+    // into rectangles once, so rendering needs no point-in-polygon test and screen tiles cull
+    // the parts they cannot see; other polygons keep their test.
+    struct Piece {
+        std::size_t surface = 0;
+        double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
+        bool polygon_test = false;
+    };
+    std::vector<Piece> pieces_;
     std::shared_ptr<const World> world_;
     StereoRig rig_;
     std::uint64_t seed_;

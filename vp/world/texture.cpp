@@ -27,8 +27,10 @@ std::uint64_t mix64(std::uint64_t z) {
 }
 
 double lattice(std::int64_t x, std::int64_t y, std::uint64_t seed) {
-    const std::uint64_t h = mix64(seed ^ mix64(static_cast<std::uint64_t>(x) * 0x100000001B3ull ^
-                                               mix64(static_cast<std::uint64_t>(y))));
+    // One mixing round over odd-constant products: plenty for texture noise, and baking a wall
+    // evaluates this tens of millions of times.
+    const std::uint64_t h = mix64(seed * 0xD6E8FEB86659FD93ull ^ static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ull ^
+                                  static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4Full);
     return static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0);
 }
 
@@ -181,11 +183,20 @@ TextureSpec parse_texture(const NodeReader& n, TextureSpec base) {
                   "pattern", "colors", "cells", "file", "texel_mm", "seed"});
     TextureSpec s = base;
     s.type = n.choice("type", base.type, types);
-    s.color = n.color("color", base.color);
-    s.dark = n.color("dark", base.dark);
+    if (s.type != base.type) {
+        // Another kind than the object's default: start from that kind's own colours.
+        if (s.type == "brick") s.color = {165, 70, 45};
+        if (s.type == "wood") {
+            s.color = {175, 115, 60};
+            s.dark = {155, 100, 50};
+            s.scale_mm = 9;
+        }
+    }
+    s.color = n.color("color", s.color);
+    s.dark = n.color("dark", s.dark);
     s.mortar = n.color("mortar", base.mortar);
     s.noise = n.number_in("noise", base.noise, 0, 128);
-    s.scale_mm = n.number_in("scale_mm", base.scale_mm, 0, 1e5, true);
+    s.scale_mm = n.number_in("scale_mm", s.scale_mm, 0, 1e5, true);
     if (n.has("brick_size")) {
         const std::vector<double> b = n.numbers("brick_size", 2);
         if (!(b[0] > 0 && b[1] > 0))

@@ -45,9 +45,11 @@ public:
         // Texel centres sit at (i + 0.5) * texel from the top-left corner.
         const float x = u_mm * inverse_texel_ - 0.5f;
         const float y = (height_mm_ - v_mm) * inverse_texel_ - 0.5f;
-        const float xf = std::floor(x), yf = std::floor(y);
-        const float tx = x - xf, ty = y - yf;
-        const int x0 = static_cast<int>(xf), y0 = static_cast<int>(yf);
+        // floor() by truncation of a shifted value: std::floor is a library call without SSE4.1.
+        // Coordinates below -1024 texels only occur off the surface and are clamped anyway.
+        const int x0 = static_cast<int>(std::max(x, -1024.0f) + 1024.0f) - 1024;
+        const int y0 = static_cast<int>(std::max(y, -1024.0f) + 1024.0f) - 1024;
+        const float tx = x - static_cast<float>(x0), ty = y - static_cast<float>(y0);
         const int xa = std::clamp(x0, 0, width_ - 1), xb = std::clamp(x0 + 1, 0, width_ - 1);
         const int ya = std::clamp(y0, 0, height_ - 1), yb = std::clamp(y0 + 1, 0, height_ - 1);
         const std::uint8_t* a = &rgbx_[(static_cast<std::size_t>(ya) * width_ + xa) * 4];

@@ -192,8 +192,8 @@ void parse_door(World& world, const NodeReader& n, std::size_t index) {
 
     TextureSpec wood;
     wood.type = "wood";
-    wood.color = {150, 95, 50};
-    wood.dark = {95, 55, 25};
+    wood.color = {175, 115, 60};
+    wood.dark = {155, 100, 50};
     wood.noise = 4;
     wood.scale_mm = 9;
     wood.seed = 11;
@@ -204,8 +204,8 @@ void parse_door(World& world, const NodeReader& n, std::size_t index) {
     if (panels) {
         // Four recessed-look panels of darker wood: two tall ones above the lock rail, two below.
         TextureSpec panel_wood = wood;
-        panel_wood.color = {95, 55, 28};
-        panel_wood.dark = {60, 32, 15};
+        panel_wood.color = {62, 36, 18};
+        panel_wood.dark = {45, 25, 12};
         panel_wood.seed = 12;
         const double stile = 0.12 * width, mullion = 0.0825 * width;
         const double bands[2][2] = {{0.611 * height, 0.929 * height}, {0.073 * height, 0.440 * height}};
@@ -244,7 +244,7 @@ void parse_door(World& world, const NodeReader& n, std::size_t index) {
         }
         Surface h = door_surface("handle", s_min, bottom, s_max - s_min, top - bottom, handle_standoff);
         for (const auto& p : outline) h.polygon.emplace_back(p.first - s_min, p.second - bottom);
-        TextureSpec brass = paint({215, 190, 110}, 4, 1);
+        TextureSpec brass = paint({245, 220, 120}, 4, 1);
         h.texture = texture_for(n, "handle_texture", brass, h.width, h.height);
         const std::size_t added = world.add_surface(std::move(h));
         add_outline_corners(world, added, names);
