@@ -19,13 +19,9 @@ public:
     static config::ModelSpec config_spec();  // model "clint"
     static const std::vector<RegisterSpec>& register_table();
     // Register offsets, from the same table.
-    enum Reg : std::uint32_t {
-#define RVP_REG(DEV, NAME, OFFSET, RESET, ACCESS, DOC) NAME = OFFSET,
-#define RVP_FIELD(DEV, REG, NAME, LSB, WIDTH, DOC)
-#include "clint/clint_regs.def"
-#undef RVP_REG
-#undef RVP_FIELD
-    };
+#define RVP_REGS_FILE "clint/clint_regs.def"
+#include "common/register_offsets.inc"
+#undef RVP_REGS_FILE
 
     SC_HAS_PROCESS(Clint);
     Clint(sc_core::sc_module_name name, const config::Section& cfg);

@@ -1,12 +1,7 @@
 // Base of every memory-mapped device: a TLM target socket in front of a RegisterBank.
-// Devices declare their registers from their <device>_regs.def table:
-//   static const RegisterSpec table[] = {
-//   #define RVP_REG(DEV, NAME, OFFSET, RESET, ACCESS, DOC) {#NAME, OFFSET, RESET, Access::ACCESS, DOC},
-//   #define RVP_FIELD(DEV, REG, NAME, LSB, WIDTH, DOC)
-//   #include "uart/uart_regs.def"
-//   #undef RVP_REG
-//   #undef RVP_FIELD
-//   };
+// Devices declare their registers from their <device>_regs.def table, expanded by
+// common/register_offsets.inc (the `Reg` offsets enum, in the class) and common/register_specs.inc
+// (the RegisterSpec list) with RVP_REGS_FILE naming the .def file.
 #pragma once
 
 #include <string>

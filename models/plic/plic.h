@@ -21,13 +21,9 @@ public:
     static config::ModelSpec config_spec();  // model "plic"
     static const std::vector<RegisterSpec>& register_table();
     // Register offsets, from the same table.
-    enum Reg : std::uint32_t {
-#define RVP_REG(DEV, NAME, OFFSET, RESET, ACCESS, DOC) NAME = OFFSET,
-#define RVP_FIELD(DEV, REG, NAME, LSB, WIDTH, DOC)
-#include "plic/plic_regs.def"
-#undef RVP_REG
-#undef RVP_FIELD
-    };
+#define RVP_REGS_FILE "plic/plic_regs.def"
+#include "common/register_offsets.inc"
+#undef RVP_REGS_FILE
 
     explicit Plic(sc_core::sc_module_name name);
 

@@ -12,13 +12,11 @@ config::ModelSpec SimCtl::config_spec() {
 }
 
 const std::vector<RegisterSpec>& SimCtl::register_table() {
+#define RVP_REGS_FILE "simctl/simctl_regs.def"
     static const std::vector<RegisterSpec> table = {
-#define RVP_REG(DEV, NAME, OFFSET, RESET, ACCESS, DOC) {#NAME, OFFSET, RESET, Access::ACCESS, DOC},
-#define RVP_FIELD(DEV, REG, NAME, LSB, WIDTH, DOC)
-#include "simctl/simctl_regs.def"
-#undef RVP_REG
-#undef RVP_FIELD
+#include "common/register_specs.inc"
     };
+#undef RVP_REGS_FILE
     return table;
 }
 

@@ -20,13 +20,9 @@ public:
     static config::ModelSpec config_spec();  // model "simctl"
     static const std::vector<RegisterSpec>& register_table();
     // Register offsets, from the same table.
-    enum Reg : std::uint32_t {
-#define RVP_REG(DEV, NAME, OFFSET, RESET, ACCESS, DOC) NAME = OFFSET,
-#define RVP_FIELD(DEV, REG, NAME, LSB, WIDTH, DOC)
-#include "simctl/simctl_regs.def"
-#undef RVP_REG
-#undef RVP_FIELD
-    };
+#define RVP_REGS_FILE "simctl/simctl_regs.def"
+#include "common/register_offsets.inc"
+#undef RVP_REGS_FILE
 
     SimCtl(sc_core::sc_module_name name, const config::Section& cfg, RunControl& run);
 
