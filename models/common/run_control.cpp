@@ -16,11 +16,16 @@ const char* stop_kind_name(StopKind kind) {
     return "unknown";
 }
 
-void RunControl::firmware_exit(std::int32_t code) {
+void RunControl::firmware_exit(std::int32_t code, const sc_core::sc_time& at) {
     if (stopped()) return;
     kind_ = StopKind::FirmwareExit;
     exit_code_ = code;
+    exit_time_ = at;
     stop();
+}
+
+sc_core::sc_time RunControl::end_time() const {
+    return kind_ == StopKind::FirmwareExit ? exit_time_ : sc_core::sc_time_stamp();
 }
 
 void RunControl::fail(StopKind kind, const std::string& message) {

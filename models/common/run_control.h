@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <string>
 
+#include <systemc>
+
 namespace rvp {
 
 enum class StopKind {
@@ -21,20 +23,24 @@ const char* stop_kind_name(StopKind kind);
 
 class RunControl {
 public:
-    // Records the outcome (only the first stop counts) and stops the SystemC kernel.
-    void firmware_exit(std::int32_t code);
+    // Records the outcome (only the first stop counts) and stops the SystemC kernel. `at` is the
+    // exiting initiator's local time, which may be ahead of SystemC time by up to a quantum.
+    void firmware_exit(std::int32_t code, const sc_core::sc_time& at);
     void fail(StopKind kind, const std::string& message);
 
     StopKind kind() const { return kind_; }
     bool stopped() const { return kind_ != StopKind::Running; }
     std::int32_t exit_code() const { return exit_code_; }  // firmware's code (FirmwareExit)
     const std::string& message() const { return message_; }
+    // Simulated time at which the run ended (the firmware's exit time, else SystemC time).
+    sc_core::sc_time end_time() const;
 
 private:
     void stop();
     StopKind kind_ = StopKind::Running;
     std::int32_t exit_code_ = 0;
     std::string message_;
+    sc_core::sc_time exit_time_;
 };
 
 }  // namespace rvp

@@ -149,6 +149,7 @@ config::ModelSpec Cpu::config_spec() {
 
 Cpu::Cpu(sc_core::sc_module_name name, const config::Section& cfg, RunControl& run)
     : sc_module(name), bus("bus"), run_(run) {
+    simcontext_ = sc_core::sc_get_curr_simcontext();
     units_per_ps_ = static_cast<std::uint64_t>(sc_core::sc_time(1, sc_core::SC_PS).value());
     if (units_per_ps_ == 0) {
         throw std::runtime_error(std::string(this->name()) +
@@ -160,6 +161,7 @@ Cpu::Cpu(sc_core::sc_module_name name, const config::Section& cfg, RunControl& r
     period_ticks_ = period_ps * units_per_ps_;
     quantum_ticks_ = static_cast<std::uint64_t>(cfg.time_ps("quantum")) * units_per_ps_;
     period_time_ = time_from_ticks(period_ticks_);
+    for (unsigned i = 0; i < kPeriodMultiples; ++i) period_multiples_[i] = time_from_ticks(period_ticks_ * i);
     dmi_enabled_ = cfg.boolean("dmi");
     tlm::tlm_global_quantum::instance().set(time_from_ticks(quantum_ticks_));
 
@@ -211,7 +213,8 @@ void Cpu::attach_debugger(Debugger* debugger) { debugger_ = debugger; }
 // Time
 
 std::uint64_t Cpu::now_ticks() const {
-    return static_cast<std::uint64_t>(sc_core::sc_time_stamp().value());
+    // The simulation context's inline accessor: no out-of-line call on every bus access.
+    return static_cast<std::uint64_t>(simcontext_->time_stamp().value());
 }
 
 sc_core::sc_time Cpu::time_from_ticks(std::uint64_t ticks) const {
@@ -227,6 +230,16 @@ std::uint32_t Cpu::cycles_from_time(const sc_core::sc_time& t) const {
     return static_cast<std::uint32_t>((ticks + period_ticks_ - 1) / period_ticks_);
 }
 
+void Cpu::start_quantum(std::uint64_t base_ticks) {
+    sync_base_ticks_ = base_ticks;
+    local_cycles_ = 0;
+    delay_cache_cycles_ = 0;
+    delay_cache_time_ = sc_core::SC_ZERO_TIME;
+    const std::uint64_t quantum = static_cast<std::uint64_t>(
+        tlm::tlm_global_quantum::instance().compute_local_quantum().value());
+    budget_end_ = std::max<std::uint64_t>(1, quantum / period_ticks_);
+}
+
 void Cpu::sync() {
     const std::uint64_t target = sync_base_ticks_ + local_cycles_ * period_ticks_;
     const std::uint64_t now = now_ticks();
@@ -236,12 +249,7 @@ void Cpu::sync() {
     } else {
         quantum_keeper_.reset();
     }
-    sync_base_ticks_ += local_cycles_ * period_ticks_;  // keeps the cycle count exact across syncs
-    if (sync_base_ticks_ < now_ticks()) sync_base_ticks_ = now_ticks();
-    local_cycles_ = 0;
-    const std::uint64_t quantum = static_cast<std::uint64_t>(
-        tlm::tlm_global_quantum::instance().compute_local_quantum().value());
-    budget_end_ = std::max<std::uint64_t>(1, quantum / period_ticks_);
+    start_quantum(std::max(target, now_ticks()));  // target keeps the cycle count exact across syncs
     if (debugger_ && debugger_->interrupt_requested()) debug_halt({HaltReason::Interrupted, pc_, {}});
 }
 
@@ -261,8 +269,7 @@ void Cpu::wait_for_interrupt() {
         }
     }
     wfi_ticks_ += now_ticks() - start;
-    sync_base_ticks_ = now_ticks();
-    local_cycles_ = 0;
+    start_quantum(now_ticks());
     in_wfi_ = false;
 }
 
@@ -464,8 +471,20 @@ bool Cpu::bus_transport(tlm::tlm_command command, std::uint32_t address, std::ui
     // since the last sync) is built with inline sc_time arithmetic, exact below 2^53 ticks.
     sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
     if (local_abs > now) {
-        delay = now == sync_base_ticks_ ? period_time_ * static_cast<double>(local_cycles_)
-                                        : time_from_ticks(local_abs - now);
+        if (now == sync_base_ticks_) {
+            // local_cycles_ grows by a few cycles between accesses: step the cached offset with
+            // integer sc_time additions instead of a double multiplication per access.
+            const std::uint64_t step = local_cycles_ - delay_cache_cycles_;
+            if (local_cycles_ >= delay_cache_cycles_ && step < kPeriodMultiples) {
+                delay_cache_time_ += period_multiples_[step];
+            } else {
+                delay_cache_time_ = period_time_ * static_cast<double>(local_cycles_);
+            }
+            delay_cache_cycles_ = local_cycles_;
+            delay = delay_cache_time_;
+        } else {
+            delay = time_from_ticks(local_abs - now);
+        }
     }
     bus->b_transport(trans_, delay);
     ++bus_transactions_;
@@ -543,16 +562,18 @@ void Cpu::invalidate_direct_mem_ptr(sc_dt::uint64 start, sc_dt::uint64 end) {
     fast_page_ = nullptr;
 }
 
-Cpu::CodePage& Cpu::code_page(std::uint32_t address) {
+Cpu::CodePage& Cpu::new_code_page(std::uint32_t address) {
     const std::size_t index = address >> kPageShift;
-    CodePage* page = pages_[index];
-    if (!page) {
-        page_store_.push_back(std::make_unique<CodePage>());
-        page = page_store_.back().get();
-        page->base = static_cast<std::uint32_t>(index << kPageShift);
-        pages_[index] = page;
-    }
+    page_store_.push_back(std::make_unique<CodePage>());
+    CodePage* page = page_store_.back().get();
+    page->base = static_cast<std::uint32_t>(index << kPageShift);
+    pages_[index] = page;
     return *page;
+}
+
+inline Cpu::CodePage& Cpu::code_page(std::uint32_t address) {
+    CodePage* page = pages_[address >> kPageShift];
+    return page ? *page : new_code_page(address);
 }
 
 void Cpu::invalidate_code(std::uint32_t address, std::uint32_t length) {
@@ -762,12 +783,8 @@ void Cpu::check_watch(std::uint32_t address, unsigned length, bool write) {
 // Execution
 
 void Cpu::thread() {
-    sync_base_ticks_ = now_ticks();
-    local_cycles_ = 0;
     quantum_keeper_.reset();
-    const std::uint64_t quantum = static_cast<std::uint64_t>(
-        tlm::tlm_global_quantum::instance().compute_local_quantum().value());
-    budget_end_ = std::max<std::uint64_t>(1, quantum / period_ticks_);
+    start_quantum(now_ticks());
     if (debugger_) {
         debug_halt({HaltReason::Attached, pc_, {}});
     }

@@ -122,6 +122,7 @@ private:
     bool fill_slot(CodePage& page, std::uint32_t pc, rv::DecodedInsn& slot);
     bool fetch_bytes(std::uint32_t address, std::uint8_t* data, unsigned length);
     CodePage& code_page(std::uint32_t address);
+    CodePage& new_code_page(std::uint32_t address);
 
     template <unsigned N, bool Debug> bool load(std::uint32_t address, std::uint32_t& value);
     template <unsigned N, bool Debug> bool store(std::uint32_t address, std::uint32_t value);
@@ -143,6 +144,7 @@ private:
     bool interrupt_ready() const { return mstatus_mie_ && (mip_ & mie_) != 0; }
     void take_interrupt();
     void sync();
+    void start_quantum(std::uint64_t base_ticks);
     void wait_for_interrupt();
     void debug_halt(const HaltEvent& event);
     void debug_after_step();
@@ -169,11 +171,16 @@ private:
     std::uint64_t period_ticks_ = 10000;
     std::uint64_t quantum_ticks_ = 0;
     sc_core::sc_time period_time_;
+    static constexpr unsigned kPeriodMultiples = 64;
+    sc_core::sc_time period_multiples_[kPeriodMultiples];  // i clock periods
+    std::uint64_t delay_cache_cycles_ = 0;                 // local_cycles_ that delay_cache_time_ is for
+    sc_core::sc_time delay_cache_time_;
     bool dmi_enabled_ = true;
     std::uint8_t cpi_[static_cast<int>(rv::Op::Count)] = {};
     std::uint32_t branch_taken_extra_ = 0;
     std::uint32_t trap_cycles_ = 0;
     std::uint64_t units_per_ps_ = 1;
+    sc_core::sc_simcontext* simcontext_ = nullptr;
 
     // Time: the CPU runs ahead of SystemC by local_cycles_ since sync_base_ticks_.
     tlm_utils::tlm_quantumkeeper quantum_keeper_;

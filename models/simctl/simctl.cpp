@@ -26,7 +26,7 @@ SimCtl::SimCtl(sc_core::sc_module_name name, const config::Section& cfg, RunCont
         const std::string reg = spec.name;
         if (reg == "EXIT")
             registers.add(spec, {}, [this](std::uint32_t v) {
-                run_.firmware_exit(static_cast<std::int32_t>(v));
+                run_.firmware_exit(static_cast<std::int32_t>(v), access_time());
             });
         else if (reg == "PUTCHAR")
             registers.add(spec, {}, [this](std::uint32_t v) {

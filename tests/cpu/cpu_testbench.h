@@ -317,7 +317,7 @@ private:
         if ((a == kExitAddress || a == kControlAddress) && n == 4 && t.is_write()) {
             std::uint32_t v;
             std::memcpy(&v, t.get_data_ptr(), 4);
-            if (a == kExitAddress) run_.firmware_exit(static_cast<std::int32_t>(v));
+            if (a == kExitAddress) run_.firmware_exit(static_cast<std::int32_t>(v), sc_core::sc_time_stamp() + delay);
             else if (on_control) on_control(v);
             t.set_response_status(tlm::TLM_OK_RESPONSE);
             return;
@@ -373,15 +373,16 @@ private:
 // One CPU, one memory, one interrupt driver. Settings are "key=value" overrides of the cpu model.
 class Bench {
 public:
+    // `prefix` names the modules, so that two benches can share one elaboration.
     explicit Bench(const std::map<std::string, std::string>& settings = {}, std::uint32_t ram_size = 0x10000,
-                   bool grant_dmi = true)
+                   bool grant_dmi = true, const std::string& prefix = "")
         : registry_(make_registry()), settings_(registry_) {
         for (const auto& [key, value] : settings) settings_.set("cpu", key, value, config::Origin{"test", 0, 0});
-        memory = std::make_unique<TestMemory>("memory", ram_size, run);
+        memory = std::make_unique<TestMemory>((prefix + "memory").c_str(), ram_size, run);
         memory->grant_dmi = grant_dmi;
-        cpu = std::make_unique<Cpu>("cpu", settings_.section("cpu"), run);
+        cpu = std::make_unique<Cpu>((prefix + "cpu").c_str(), settings_.section("cpu"), run);
         cpu->bus.bind(memory->socket);
-        irq = std::make_unique<IrqDriver>("irq", *cpu);
+        irq = std::make_unique<IrqDriver>((prefix + "irq").c_str(), *cpu);
     }
     void load(const Program& p) {
         std::memcpy(memory->ram.data() + p.base(), p.bytes().data(), p.bytes().size());

@@ -80,6 +80,20 @@ TEST(CpuFp, MulAndFusedMultiplyAddRoundOnce) {
     fresult(p, 6, fmsub(31, 1, 1, 2, RNE));   // a*a - c = 2 + 2^-21 + 2^-46 -> rounds to 2 + 2^-21
     fresult(p, 7, fnmadd(31, 1, 1, 2, RNE));  // -(a*a) - c = -2^-46
     fresult(p, 8, fnmsub(31, 1, 1, 2, RNE));  // -(a*a) + c = -(2 + 2^-21 + 2^-46) -> -(2 + 2^-21)
+    // a*a + 0 = 1 + 2^-22 + 2^-46 in every mode (2^-46 is far below half an ulp), static and dynamic.
+    fli(p, 3, 0);
+    fresult(p, 9, fmadd(31, 1, 1, 3, RTZ));
+    fresult(p, 10, fmadd(31, 1, 1, 3, RDN));
+    fresult(p, 11, fmadd(31, 1, 1, 3, RUP));
+    fresult(p, 12, fmadd(31, 1, 1, 3, RMM));
+    p.i(csrrwi(zero, csrn::frm, RUP));
+    fresult(p, 13, fmadd(31, 1, 1, 3, DYN));
+    fresult(p, 14, fmul(31, 1, 1, DYN));
+    fresult(p, 15, fmul(31, 1, 1, RDN));
+    fresult(p, 16, fmul(31, 1, 1, RMM));
+    // Negative results round toward -inf in RDN: -(a*a) + 0 -> -(1 + 2^-22 + 2^-23).
+    fresult(p, 17, fnmsub(31, 1, 1, 3, RDN));
+    fresult(p, 18, fnmsub(31, 1, 1, 3, RUP));
     p.exit();
     run.bench.run_program(p);
     EXPECT_EQ(run.r(0), 0x3F800002u);
@@ -91,6 +105,16 @@ TEST(CpuFp, MulAndFusedMultiplyAddRoundOnce) {
     EXPECT_EQ(run.r(6), 0x40000002u);
     EXPECT_EQ(run.r(7), 0xA8800000u);
     EXPECT_EQ(run.r(8), 0xC0000002u);
+    EXPECT_EQ(run.r(9), 0x3F800002u);
+    EXPECT_EQ(run.r(10), 0x3F800002u);
+    EXPECT_EQ(run.r(11), 0x3F800003u);
+    EXPECT_EQ(run.r(12), 0x3F800002u);
+    EXPECT_EQ(run.r(13), 0x3F800003u);
+    EXPECT_EQ(run.r(14), 0x3F800003u);
+    EXPECT_EQ(run.r(15), 0x3F800002u);
+    EXPECT_EQ(run.r(16), 0x3F800002u);
+    EXPECT_EQ(run.r(17), 0xBF800003u);
+    EXPECT_EQ(run.r(18), 0xBF800002u);
 }
 
 TEST(CpuFp, FlagsAccrueUntilCleared) {

@@ -177,7 +177,7 @@ int run(const RunOptions& options) {
                                               " reached");
     if (gdb) gdb->finished(control.kind() == StopKind::FirmwareExit ? control.exit_code() : -1);
     const double wall = wall_seconds();
-    const double simulated = sc_core::sc_time_stamp().to_seconds();
+    const double simulated = control.end_time().to_seconds();
 
     nlohmann::ordered_json metrics = soc->metrics();
     metrics["run"] = {{"stop", stop_kind_name(control.kind())},
