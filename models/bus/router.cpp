@@ -18,15 +18,24 @@ void Router::map(const std::string& name, std::uint64_t base, std::uint64_t size
         if (base < r.base + r.size && r.base < base + size)
             throw std::logic_error("address map: '" + name + "' overlaps '" + r.name + "'");
     regions_.push_back({name, base, size, target});
+    last_hit_ = nullptr;
     std::sort(regions_.begin(), regions_.end(),
               [](const Region& a, const Region& b) { return a.base < b.base; });
 }
 
 const Router::Region* Router::decode(std::uint64_t address, std::uint64_t length) const {
+    auto contains = [&](const Region& r) {
+        return address >= r.base && address - r.base < r.size && length <= r.size - (address - r.base);
+    };
+    if (last_hit_ && contains(*last_hit_)) return last_hit_;
     for (const auto& r : regions_)
-        if (address >= r.base && address - r.base < r.size && length <= r.size - (address - r.base))
-            return &r;
+        if (contains(r)) return last_hit_ = &r;
     return nullptr;
+}
+
+void Router::end_of_elaboration() {
+    target_interfaces_.clear();
+    for (unsigned i = 0; i < targets.size(); ++i) target_interfaces_.push_back(targets[i]);
 }
 
 void Router::b_transport(int, tlm::tlm_generic_payload& trans, sc_core::sc_time& delay) {
@@ -39,7 +48,7 @@ void Router::b_transport(int, tlm::tlm_generic_payload& trans, sc_core::sc_time&
         return;
     }
     trans.set_address(address - r->base);
-    targets[r->target]->b_transport(trans, delay);
+    target_interfaces_[r->target]->b_transport(trans, delay);
     trans.set_address(address);
 }
 

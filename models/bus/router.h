@@ -40,12 +40,16 @@ public:
     nlohmann::ordered_json metrics() const;
 
 private:
+    void end_of_elaboration() override;
     void b_transport(int id, tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);
     bool get_direct_mem_ptr(int id, tlm::tlm_generic_payload& trans, tlm::tlm_dmi& dmi);
     unsigned transport_dbg(int id, tlm::tlm_generic_payload& trans);
     void invalidate_direct_mem_ptr(int id, sc_dt::uint64 start, sc_dt::uint64 end);
 
     std::vector<Region> regions_;
+    // Resolved after elaboration: the multi-socket's indexed lookup is too slow for every access.
+    std::vector<tlm::tlm_fw_transport_if<>*> target_interfaces_;
+    mutable const Region* last_hit_ = nullptr;  // consecutive accesses mostly hit the same region
     std::uint64_t transactions_ = 0;
     std::uint64_t decode_errors_ = 0;
 };

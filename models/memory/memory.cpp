@@ -51,13 +51,19 @@ void Memory::b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& dela
     std::uint8_t* data = trans.get_data_ptr();
     if (trans.is_read()) {
         ++reads_;
-        for (unsigned i = 0; i < length; ++i)
-            if (!enable || enable[i % enable_length] == TLM_BYTE_ENABLED) data[i] = mem[i];
+        if (!enable)
+            std::memcpy(data, mem, length);
+        else
+            for (unsigned i = 0; i < length; ++i)
+                if (enable[i % enable_length] == TLM_BYTE_ENABLED) data[i] = mem[i];
         delay += read_latency_;
     } else if (trans.is_write()) {
         ++writes_;
-        for (unsigned i = 0; i < length; ++i)
-            if (!enable || enable[i % enable_length] == TLM_BYTE_ENABLED) mem[i] = data[i];
+        if (!enable)
+            std::memcpy(mem, data, length);
+        else
+            for (unsigned i = 0; i < length; ++i)
+                if (enable[i % enable_length] == TLM_BYTE_ENABLED) mem[i] = data[i];
         delay += write_latency_;
     }
     trans.set_dmi_allowed(true);
