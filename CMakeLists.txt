@@ -28,7 +28,10 @@ if(RVP_WERROR)
   add_compile_options(-Werror)
 endif()
 if(RVP_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12 reports -Wmaybe-uninitialized falsely inside libstdc++ (std::regex, std::function) once
+  # the sanitizers instrument the code; the normal build keeps the warning.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+                      -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
