@@ -49,17 +49,6 @@ config::Registry platform_registry() {
 
 void print_error(const std::string& message) { std::fprintf(stderr, "robot-vp: error: %s\n", message.c_str()); }
 
-nlohmann::ordered_json config_json(const config::Settings& settings) {
-    nlohmann::ordered_json out = nlohmann::ordered_json::object();
-    for (const auto& model : settings.registry().models()) {
-        nlohmann::ordered_json keys = nlohmann::ordered_json::object();
-        for (const auto& key : model.keys)
-            keys[key.name] = config::format_value(key, settings.at(model.name, key.name).value);
-        out[model.name] = keys;
-    }
-    return out;
-}
-
 void show_config(const Scenario& s, const config::Settings& settings) {
     std::printf("# effective configuration of %s (value  # where it came from)\n", s.file.c_str());
     std::printf("name: %s\nseed: %llu\nfirmware: %s\ntime_limit: %s\n", s.name.c_str(),
@@ -97,11 +86,6 @@ private:
     bool enabled_;
     bool drawn_ = false;
 };
-
-std::string describe(const Expectation& e) {
-    const bool quoted = e.op == Expectation::Op::Contains || (e.op == Expectation::Op::Equals && !e.numeric);
-    return e.metric + " " + op_name(e.op) + " " + (quoted ? "\"" + e.text + "\"" : e.text);
-}
 
 }  // namespace
 
@@ -187,17 +171,8 @@ int run(const RunOptions& options) {
                       {"simulated_time_s", simulated},
                       {"message", control.message()}};
 
-    nlohmann::ordered_json expectations = nlohmann::ordered_json::array();
     int failed = 0;
-    for (const Expectation& e : scenario.expect) {
-        nlohmann::ordered_json value;
-        const bool pass = evaluate(e, metrics, value);
-        failed += pass ? 0 : 1;
-        expectations.push_back({{"expectation", describe(e)},
-                                {"where", e.origin.where()},
-                                {"value", value},
-                                {"verdict", pass ? "pass" : "fail"}});
-    }
+    const nlohmann::ordered_json expectations = evaluate_all(scenario.expect, metrics, failed);
     const bool sim_error = control.kind() != StopKind::FirmwareExit;
     const int code = sim_error ? SimulationError : failed ? ExpectationFailed : Pass;
 
@@ -209,7 +184,7 @@ int run(const RunOptions& options) {
                           {"seed", scenario.seed},
                           {"firmware", scenario.firmware},
                           {"time_limit", config::format_time_ps(scenario.time_limit_ps)}};
-    report["config"] = config_json(settings);
+    report["config"] = settings_json(settings);
     report["metrics"] = metrics;
     report["expectations"] = expectations;
     report["verdict"] = code == Pass ? "pass" : code == ExpectationFailed ? "fail" : "error";

@@ -318,23 +318,8 @@ Result run(const Options& options, const config::Registry& registry) {
 
     Result result;
     result.out_dir = out;
-    nlohmann::ordered_json expectations = nlohmann::ordered_json::array();
-    for (const Expectation& e : seq.expect) {
-        nlohmann::ordered_json value;
-        const bool pass = evaluate(e, metrics, value);
-        result.failed_expectations += pass ? 0 : 1;
-        expectations.push_back({{"expectation", e.metric + " " + op_name(e.op) + " " + e.text},
-                                {"where", e.origin.where()},
-                                {"value", value},
-                                {"verdict", pass ? "pass" : "fail"}});
-    }
-    nlohmann::ordered_json config = nlohmann::ordered_json::object();
-    for (const char* model : {"harris", "matcher", "ekf"}) {
-        const config::ModelSpec* spec = registry.model(model);
-        nlohmann::ordered_json keys = nlohmann::ordered_json::object();
-        for (const auto& key : spec->keys) keys[key.name] = config::format_value(key, settings.at(model, key.name).value);
-        config[model] = keys;
-    }
+    const nlohmann::ordered_json expectations = evaluate_all(seq.expect, metrics, result.failed_expectations);
+    const nlohmann::ordered_json config = settings_json(settings, {"harris", "matcher", "ekf"});
     const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
     result.report = {{"source", {{"name", seq.name}, {"path", options.source}, {"seed", seed}}},
                      {"config", config},

@@ -291,4 +291,37 @@ bool evaluate(const Expectation& e, const nlohmann::ordered_json& metrics, nlohm
     }
 }
 
+std::string describe(const Expectation& e) {
+    const bool quoted = e.op == Expectation::Op::Contains || (e.op == Expectation::Op::Equals && !e.numeric);
+    return e.metric + " " + op_name(e.op) + " " + (quoted ? "\"" + e.text + "\"" : e.text);
+}
+
+nlohmann::ordered_json evaluate_all(const std::vector<Expectation>& expect, const nlohmann::ordered_json& metrics,
+                                    int& failed) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::array();
+    failed = 0;
+    for (const Expectation& e : expect) {
+        nlohmann::ordered_json value;
+        const bool pass = evaluate(e, metrics, value);
+        failed += pass ? 0 : 1;
+        out.push_back({{"expectation", describe(e)},
+                       {"where", e.origin.where()},
+                       {"value", value},
+                       {"verdict", pass ? "pass" : "fail"}});
+    }
+    return out;
+}
+
+nlohmann::ordered_json settings_json(const config::Settings& settings, const std::vector<std::string>& models) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::object();
+    for (const auto& model : settings.registry().models()) {
+        if (!models.empty() && std::find(models.begin(), models.end(), model.name) == models.end()) continue;
+        nlohmann::ordered_json keys = nlohmann::ordered_json::object();
+        for (const auto& key : model.keys)
+            keys[key.name] = config::format_value(key, settings.at(model.name, key.name).value);
+        out[model.name] = keys;
+    }
+    return out;
+}
+
 }  // namespace rvp

@@ -56,5 +56,13 @@ Scenario load_scenario(const std::string& path, config::Settings& settings,
 // Evaluates one expectation on the report's metrics; `value` receives the metric's value (null if
 // the metric does not exist, which fails the expectation).
 bool evaluate(const Expectation& e, const nlohmann::ordered_json& metrics, nlohmann::ordered_json& value);
+// "metric op value" as the scenario wrote it.
+std::string describe(const Expectation& e);
+// Every expectation as the report lists it (expectation, where, value, verdict); `failed` counts
+// the ones that do not hold.
+nlohmann::ordered_json evaluate_all(const std::vector<Expectation>& expect, const nlohmann::ordered_json& metrics,
+                                    int& failed);
+// The effective values of `models` (all declared models when empty), formatted with their units.
+nlohmann::ordered_json settings_json(const config::Settings& settings, const std::vector<std::string>& models = {});
 
 }  // namespace rvp
