@@ -1,0 +1,116 @@
+// bench_ddr2: how fast the DDR2 model is.
+//  1. Controller alone (plain C++): seeded random and sequential accesses, accesses per wall second.
+//  2. Through the SystemC model (ddr2.model = timed): one VGA RGB555 frame of camera traffic
+//     (614400 bytes = 9600 writes of 64 bytes, paced at the camera's line rate), then the same
+//     frame read back by a second initiator; wall time and transactions per second.
+#include <chrono>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include <tlm_utils/simple_initiator_socket.h>
+
+#include "ddr2/ddr2.h"
+
+using namespace rvp;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+config::Registry ddr2_registry() {
+    config::Registry r;
+    r.add(Ddr2::config_spec());
+    return r;
+}
+
+void bench_controller() {
+    const config::Registry registry = ddr2_registry();
+    const config::Settings settings(registry);
+    const auto config = ddr2::ControllerConfig::from_section(settings.section("ddr2"));
+    for (const bool sequential : {true, false}) {
+        ddr2::Controller c(config);
+        std::mt19937_64 rng(7);
+        const int count = 2'000'000;
+        std::int64_t cycle = 0;
+        std::uint64_t address = 0;
+        const auto start = Clock::now();
+        for (int i = 0; i < count; ++i) {
+            cycle += static_cast<std::int64_t>(rng() % 8);
+            address = sequential ? (address + 64) % ddr2::Geometry::capacity
+                                 : (rng() % ddr2::Geometry::capacity) & ~std::uint64_t{63};
+            c.access(cycle, address, rng() % 2, 64);
+        }
+        const double wall = seconds_since(start);
+        std::printf("controller, %s 64-byte accesses: %d in %.3f s = %.2f M accesses/s (hits %llu, refreshes %llu)\n",
+                    sequential ? "sequential" : "random", count, wall, count / wall / 1e6,
+                    static_cast<unsigned long long>(c.stats().hits),
+                    static_cast<unsigned long long>(c.stats().refreshes));
+    }
+}
+
+struct Initiator : sc_core::sc_module {
+    tlm_utils::simple_initiator_socket<Initiator> socket;
+    bool write;
+    sc_core::sc_time spacing;  // local time between transactions (temporal decoupling)
+    double wall = 0;
+    sc_core::sc_time simulated;
+    int transactions = 0;
+    SC_HAS_PROCESS(Initiator);
+    Initiator(sc_core::sc_module_name name, bool w, sc_core::sc_time s)
+        : sc_module(name), socket("socket"), write(w), spacing(s) {
+        SC_THREAD(run);
+    }
+    void run() {
+        std::vector<std::uint8_t> data(64, 0x5A);
+        tlm::tlm_generic_payload trans;
+        trans.set_data_ptr(data.data());
+        trans.set_data_length(64);
+        trans.set_streaming_width(64);
+        trans.set_command(write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
+        if (!write) wait(sc_core::sc_time(20, sc_core::SC_MS));  // after the frame has been written
+        const sc_core::sc_time begin = sc_core::sc_time_stamp();
+        const auto start = Clock::now();
+        sc_core::sc_time delay;
+        for (int i = 0; i < 9600; ++i) {
+            trans.set_address(0x100000 + 64u * static_cast<unsigned>(i));
+            trans.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+            delay += spacing;
+            socket->b_transport(trans, delay);
+            ++transactions;
+        }
+        wall = seconds_since(start);
+        simulated = sc_core::sc_time_stamp() - begin;
+    }
+};
+
+}  // namespace
+
+int sc_main(int, char*[]) {
+    bench_controller();
+
+    const config::Registry registry = ddr2_registry();
+    config::Settings settings(registry);
+    settings.set("ddr2", "model", "timed", {"bench", 0, 0});
+    settings.set("ddr2", "ports", "2", {"bench", 0, 0});
+    Ddr2 ddr2("ddr2", settings.section("ddr2"));
+    // Camera: 640 pixels x 2 bytes = 20 writes per line, a line every 784 x 2 PCLK at 24 MHz
+    // (65.3 us); spread evenly, one 64-byte write per 3.27 us. The reader goes flat out.
+    Initiator camera("camera", true, sc_core::sc_time(65.333 / 20, sc_core::SC_US));
+    Initiator reader("reader", false, sc_core::SC_ZERO_TIME);
+    camera.socket.bind(ddr2.socket);
+    reader.socket.bind(ddr2.socket);
+    sc_core::sc_start();
+    std::printf("SystemC timed model, camera frame: 9600 posted 64-byte writes in %.4f s wall = %.2f M "
+                "transactions/s (%.3f ms simulated)\n",
+                camera.wall, camera.transactions / camera.wall / 1e6, camera.simulated.to_seconds() * 1e3);
+    std::printf("SystemC timed model, frame read back: 9600 64-byte reads in %.4f s wall = %.2f M transactions/s "
+                "(%.3f ms simulated, %.0f MB/s)\n",
+                reader.wall, reader.transactions / reader.wall / 1e6, reader.simulated.to_seconds() * 1e3,
+                614400.0 / reader.simulated.to_seconds() / 1e6);
+    std::printf("%s\n", ddr2.metrics().dump().c_str());
+    return 0;
+}

@@ -1,0 +1,282 @@
+#include "ddr2/ddr2.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+
+namespace rvp {
+
+config::ModelSpec Ddr2::config_spec() {
+    using config::Kind;
+    config::ModelSpec spec{
+        "ddr2", "DDR2 SODIMM (MT4HTF3264HY-53E, 256 MB) behind the memory controller",
+        {{"model", Kind::Choice, "functional", "", "", {"functional", "timed"},
+          "functional: fixed latency per access, DMI (fast firmware runs); timed: bank state machines, "
+          "refresh, arbitration"},
+         {"latency", Kind::Time, "60ns", "0s", "10us", {},
+          "Functional model: latency of every access (about tRCD + CL + burst at DDR2-533)"}}};
+    for (auto& key : ddr2::timing_key_specs()) spec.keys.push_back(key);
+    for (auto& key : ddr2::ControllerConfig::key_specs()) spec.keys.push_back(key);
+    spec.keys.push_back({"ports", Kind::Integer, "1", "1", "8", {},
+                         "Timed model: controller ports; initiator binding i uses port min(i, ports - 1)"});
+    spec.keys.push_back({"arbitration", Kind::Choice, "round_robin", "", "", {"round_robin", "fixed_priority"},
+                         "Timed model: which waiting port the controller serves next (fixed_priority: port 0 first)"});
+    spec.keys.push_back({"queue_depth", Kind::Integer, "4", "1", "64", {},
+                         "Timed model: requests a port holds; writes are posted while there is room"});
+    return spec;
+}
+
+struct Ddr2::ReadWaiter {
+    sc_core::sc_event done;
+    ddr2::AccessResult result;
+};
+
+void Ddr2::Free::operator()(std::uint8_t* p) const { std::free(p); }
+
+Ddr2::Ddr2(sc_core::sc_module_name name, const config::Section& cfg)
+    : sc_module(name),
+      socket("socket"),
+      storage_(static_cast<std::uint8_t*>(std::calloc(capacity, 1))),
+      timed_(cfg.string("model") == "timed"),
+      latency_(sc_core::sc_time::from_value(static_cast<sc_dt::uint64>(cfg.time_ps("latency")))),
+      controller_(ddr2::ControllerConfig::from_section(cfg)),
+      round_robin_(cfg.string("arbitration") == "round_robin"),
+      queue_depth_(static_cast<std::size_t>(cfg.integer("queue_depth"))),
+      ports_(static_cast<std::size_t>(cfg.integer("ports"))) {
+    if (!storage_) throw std::bad_alloc();
+    socket.register_b_transport(this, &Ddr2::b_transport);
+    socket.register_get_direct_mem_ptr(this, &Ddr2::get_direct_mem_ptr);
+    socket.register_transport_dbg(this, &Ddr2::transport_dbg);
+    SC_HAS_PROCESS(Ddr2);
+    if (timed_) SC_THREAD(scheduler);
+}
+
+Ddr2::~Ddr2() = default;
+
+sc_core::sc_time Ddr2::cycle_time(std::int64_t cycle) const {
+    return sc_core::sc_time::from_value(static_cast<sc_dt::uint64>(cycle * controller_.timing().tck_ps));
+}
+
+void Ddr2::copy_data(tlm::tlm_generic_payload& trans) {
+    const unsigned length = trans.get_data_length();
+    const unsigned char* enable = trans.get_byte_enable_ptr();
+    const unsigned enable_length = trans.get_byte_enable_length();
+    std::uint8_t* mem = storage_.get() + trans.get_address();
+    std::uint8_t* data = trans.get_data_ptr();
+    if (trans.is_read()) {
+        if (!enable) std::memcpy(data, mem, length);
+        else
+            for (unsigned i = 0; i < length; ++i)
+                if (enable[i % enable_length] == TLM_BYTE_ENABLED) data[i] = mem[i];
+    } else {
+        if (!enable) std::memcpy(mem, data, length);
+        else
+            for (unsigned i = 0; i < length; ++i)
+                if (enable[i % enable_length] == TLM_BYTE_ENABLED) mem[i] = data[i];
+    }
+}
+
+void Ddr2::b_transport(int id, tlm::tlm_generic_payload& trans, sc_core::sc_time& delay) {
+    const std::uint64_t address = trans.get_address();
+    const unsigned length = trans.get_data_length();
+    if (length == 0 || address >= capacity || length > capacity - address ||
+        !(trans.is_read() || trans.is_write())) {
+        ++errors_;
+        trans.set_response_status(length == 0 || address >= capacity || length > capacity - address
+                                      ? tlm::TLM_ADDRESS_ERROR_RESPONSE
+                                      : tlm::TLM_COMMAND_ERROR_RESPONSE);
+        return;
+    }
+    if (!timed_) {
+        // Exactly what the platform's RAM model does, so functional runs keep their timing.
+        copy_data(trans);
+        (trans.is_read() ? reads_ : writes_)++;
+        bytes_ += length;
+        delay += latency_;
+        if (auto* info = trans.get_extension<Ddr2AccessInfo>()) {
+            *info = Ddr2AccessInfo{};
+            info->transfer = info->latency = latency_;
+        }
+        trans.set_dmi_allowed(true);
+        trans.set_response_status(tlm::TLM_OK_RESPONSE);
+        return;
+    }
+    // Serve requests in SystemC time order: consume the initiator's local time offset first.
+    if (delay != sc_core::SC_ZERO_TIME) wait(delay);
+    delay = sc_core::SC_ZERO_TIME;
+    timed_transport(id, trans);
+}
+
+void Ddr2::timed_transport(int id, tlm::tlm_generic_payload& trans) {
+    PortState& port = ports_[static_cast<std::size_t>(std::min<int>(id, ports() - 1))];
+    const sc_core::sc_time reached = sc_core::sc_time_stamp();
+    while (port.queue.size() >= queue_depth_) wait(port.room);
+    const sc_core::sc_time queued = sc_core::sc_time_stamp();
+    const std::int64_t tck = controller_.timing().tck_ps;
+    const auto now_ps = static_cast<std::int64_t>(queued.value());
+
+    copy_data(trans);  // storage is functional: the data is right at once, the timing comes from the controller
+    Request request;
+    request.is_write = trans.is_write();
+    request.address = trans.get_address();
+    request.length = trans.get_data_length();
+    request.arrival = (now_ps + tck - 1) / tck;  // the next clock edge
+    request.queued_at = queued;
+    ReadWaiter waiter;
+    if (!request.is_write) request.waiter = &waiter;
+    port.queue.push_back(request);
+    ++waiting_;
+    arrival_.notify(sc_core::SC_ZERO_TIME);  // a delta later, so requests of the same instant compete
+
+    Ddr2AccessInfo* info = trans.get_extension<Ddr2AccessInfo>();
+    port.port_wait_sum_ns += (queued - reached).to_seconds() * 1e9;
+    if (request.is_write) {
+        if (info) {
+            *info = Ddr2AccessInfo{};
+            info->port_wait = queued - reached;
+            info->posted = info->timed = true;
+        }
+    } else {
+        wait(waiter.done);
+        if (info) {
+            const ddr2::AccessResult& r = waiter.result;
+            *info = Ddr2AccessInfo{};
+            info->timed = true;
+            info->port_wait = queued - reached;
+            info->queue_wait = cycle_time(r.arrival + r.queue_cycles) - queued;  // includes the edge alignment
+            info->refresh_wait = cycle_time(r.refresh_cycles);
+            info->bank_wait = cycle_time(r.bank_cycles);
+            info->transfer = cycle_time(r.transfer_cycles);
+            info->latency = sc_core::sc_time_stamp() - reached;
+            info->outcome = r.outcome;
+            info->bursts = r.bursts;
+            info->hits = r.hits;
+            info->misses = r.misses;
+            info->conflicts = r.conflicts;
+        }
+    }
+    trans.set_dmi_allowed(false);
+    trans.set_response_status(tlm::TLM_OK_RESPONSE);
+}
+
+int Ddr2::pick_port() {
+    const int n = ports();
+    for (int k = 0; k < n; ++k) {
+        const int p = round_robin_ ? (next_port_ + k) % n : k;
+        if (!ports_[static_cast<std::size_t>(p)].queue.empty()) {
+            if (round_robin_) next_port_ = (p + 1) % n;
+            return p;
+        }
+    }
+    return -1;
+}
+
+void Ddr2::scheduler() {
+    for (;;) {
+        while (waiting_ == 0) wait(arrival_);
+        const int p = pick_port();
+        PortState& port = ports_[static_cast<std::size_t>(p)];
+        const Request request = port.queue.front();
+        port.queue.pop_front();
+        --waiting_;
+        port.room.notify(sc_core::SC_ZERO_TIME);
+
+        const ddr2::AccessResult r =
+            controller_.access(request.arrival, request.address, request.is_write, request.length);
+        const sc_core::sc_time now = sc_core::sc_time_stamp();
+        const sc_core::sc_time done = cycle_time(r.completion);
+        if (request.waiter) {
+            request.waiter->result = r;
+            request.waiter->done.notify(done - now);
+        }
+        (request.is_write ? writes_ : reads_)++;
+        (request.is_write ? port.writes : port.reads)++;
+        ++port.requests;
+        bytes_ += request.length;
+        if (first_arrival_ < 0) first_arrival_ = request.arrival;
+        last_completion_ = std::max(last_completion_, r.completion);
+        const double latency_ns = (done - request.queued_at).to_seconds() * 1e9;
+        port.latency_sum_ns += latency_ns;
+        port.latency_max_ns = std::max(port.latency_max_ns, latency_ns);
+        port.queue_wait_sum_ns +=
+            (cycle_time(r.arrival + r.queue_cycles) - request.queued_at).to_seconds() * 1e9;
+
+        // The next decision: when this request's last column command has issued.
+        const sc_core::sc_time next = cycle_time(r.last_column);
+        if (next > now) wait(next - now);
+        if (waiting_ > 0) wait(sc_core::SC_ZERO_TIME);  // let requests of this instant join before picking
+    }
+}
+
+bool Ddr2::get_direct_mem_ptr(int, tlm::tlm_generic_payload&, tlm::tlm_dmi& dmi) {
+    if (timed_) {
+        // Deny the whole window so initiators do not ask again for every address.
+        dmi.set_start_address(0);
+        dmi.set_end_address(capacity - 1);
+        dmi.set_granted_access(tlm::tlm_dmi::DMI_ACCESS_NONE);
+        return false;
+    }
+    ++dmi_grants_;
+    dmi.set_dmi_ptr(storage_.get());
+    dmi.set_start_address(0);
+    dmi.set_end_address(capacity - 1);
+    dmi.set_granted_access(tlm::tlm_dmi::DMI_ACCESS_READ_WRITE);
+    dmi.set_read_latency(latency_);
+    dmi.set_write_latency(latency_);
+    return true;
+}
+
+unsigned Ddr2::transport_dbg(int, tlm::tlm_generic_payload& trans) {
+    const std::uint64_t address = trans.get_address();
+    if (address >= capacity) return 0;
+    const unsigned length =
+        static_cast<unsigned>(std::min<std::uint64_t>(trans.get_data_length(), capacity - address));
+    if (trans.is_read()) std::memcpy(trans.get_data_ptr(), storage_.get() + address, length);
+    else if (trans.is_write()) std::memcpy(storage_.get() + address, trans.get_data_ptr(), length);
+    else return 0;
+    return length;
+}
+
+nlohmann::ordered_json Ddr2::metrics() const {
+    nlohmann::ordered_json m;
+    m["model"] = timed_ ? "timed" : "functional";
+    m["size_bytes"] = capacity;
+    m["reads"] = reads_;
+    m["writes"] = writes_;
+    m["bytes"] = bytes_;
+    m["dmi_grants"] = dmi_grants_;
+    m["errors"] = errors_;
+    if (!timed_) return m;
+    const ddr2::ControllerStats& s = controller_.stats();
+    const ddr2::Timing& t = controller_.timing();
+    m["bursts"] = s.bursts;
+    m["row_hits"] = s.hits;
+    m["row_misses"] = s.misses;
+    m["row_conflicts"] = s.conflicts;
+    m["refreshes"] = s.refreshes;
+    const double span_s =
+        first_arrival_ < 0 ? 0.0 : cycle_time(last_completion_ - first_arrival_).to_seconds();
+    m["busy_span_s"] = span_s;
+    m["bandwidth_MBps"] = span_s > 0 ? static_cast<double>(bytes_) / span_s / 1e6 : 0.0;
+    m["peak_bandwidth_MBps"] = 2.0 * ddr2::Geometry::beat_bytes / (static_cast<double>(t.tck_ps) * 1e-12) / 1e6;
+    m["data_bus_utilization"] =
+        last_completion_ > first_arrival_ && first_arrival_ >= 0
+            ? static_cast<double>(s.data_cycles) / static_cast<double>(last_completion_ - first_arrival_)
+            : 0.0;
+    nlohmann::ordered_json ports = nlohmann::ordered_json::array();
+    for (const PortState& p : ports_) {
+        const double n = p.requests ? static_cast<double>(p.requests) : 1.0;
+        ports.push_back({{"requests", p.requests},
+                         {"reads", p.reads},
+                         {"writes", p.writes},
+                         {"mean_latency_ns", p.latency_sum_ns / n},
+                         {"max_latency_ns", p.latency_max_ns},
+                         {"mean_arbitration_wait_ns", p.queue_wait_sum_ns / n},
+                         {"port_full_wait_ns", p.port_wait_sum_ns}});
+    }
+    m["ports"] = ports;
+    return m;
+}
+
+}  // namespace rvp

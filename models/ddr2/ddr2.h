@@ -1,0 +1,93 @@
+// The DDR2 SODIMM behind its memory controller, as a TLM-2.0 target (SystemC name "ddr2").
+//
+// ddr2.model = functional: what the platform's RAM model does (fixed `latency`, DMI granted), for
+// fast firmware runs. ddr2.model = timed: no DMI; every access goes through the controller
+// (ddr2_controller.h) and the initiator is annotated with the latency the bank state machines give.
+//
+// Timed mode: every initiator binds `socket` once; binding i uses port min(i, ports - 1). A
+// request first consumes its annotated delay (temporal decoupling), then enters its port's queue
+// (queue_depth entries; a full queue blocks the initiator). Writes are posted: b_transport returns
+// as soon as the write is queued. Reads return when their last data beat has arrived. Whenever the
+// controller can take the next request (the previous one's last column command has issued), the
+// arbiter picks among the ports with requests waiting: round_robin, or fixed_priority (port 0 first).
+// Addresses are offsets into the DDR2 (the router subtracts the base).
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/multi_passthrough_target_socket.h>
+
+#include "ddr2/ddr2_access_info.h"
+#include "ddr2/ddr2_controller.h"
+#include "vp/config/config.h"
+
+namespace rvp {
+
+class Ddr2 : public sc_core::sc_module {
+public:
+    tlm_utils::multi_passthrough_target_socket<Ddr2> socket;
+
+    static config::ModelSpec config_spec();  // model "ddr2"
+    static constexpr std::uint64_t capacity = ddr2::Geometry::capacity;
+
+    // Throws InputError when keys contradict each other (e.g. tRC < tRAS + tRP).
+    Ddr2(sc_core::sc_module_name name, const config::Section& cfg);
+    ~Ddr2() override;
+
+    std::uint64_t size() const { return capacity; }
+    std::uint8_t* data() { return storage_.get(); }
+    bool timed() const { return timed_; }
+    int ports() const { return static_cast<int>(ports_.size()); }
+    const ddr2::Controller& controller() const { return controller_; }
+    // Logs the controller's commands (tests, trace tools); nullptr switches the log off.
+    void set_command_log(std::vector<ddr2::Command>* log) { controller_.set_command_log(log); }
+    nlohmann::ordered_json metrics() const;
+
+private:
+    struct ReadWaiter;
+    struct Request {
+        bool is_write = false;
+        std::uint64_t address = 0;
+        std::uint64_t length = 0;
+        std::int64_t arrival = 0;         // controller cycle
+        sc_core::sc_time queued_at;       // SystemC time it entered the queue
+        ReadWaiter* waiter = nullptr;     // reads: the blocked initiator
+    };
+    struct PortState {
+        std::deque<Request> queue;
+        sc_core::sc_event room;
+        std::uint64_t requests = 0, reads = 0, writes = 0;
+        double latency_sum_ns = 0, latency_max_ns = 0, queue_wait_sum_ns = 0, port_wait_sum_ns = 0;
+    };
+
+    void b_transport(int id, tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);
+    bool get_direct_mem_ptr(int id, tlm::tlm_generic_payload& trans, tlm::tlm_dmi& dmi);
+    unsigned transport_dbg(int id, tlm::tlm_generic_payload& trans);
+    void copy_data(tlm::tlm_generic_payload& trans);
+    void timed_transport(int id, tlm::tlm_generic_payload& trans);
+    void scheduler();
+    int pick_port();
+    sc_core::sc_time cycle_time(std::int64_t cycle) const;
+
+    struct Free { void operator()(std::uint8_t* p) const; };
+    std::unique_ptr<std::uint8_t[], Free> storage_;
+    bool timed_;
+    sc_core::sc_time latency_;
+    ddr2::Controller controller_;
+    bool round_robin_;
+    std::size_t queue_depth_;
+    std::vector<PortState> ports_;
+    int next_port_ = 0;  // round robin: the port that goes first at the next decision
+    std::size_t waiting_ = 0;
+    sc_core::sc_event arrival_;
+    std::uint64_t reads_ = 0, writes_ = 0, bytes_ = 0, dmi_grants_ = 0, errors_ = 0;
+    std::int64_t first_arrival_ = -1, last_completion_ = 0;
+};
+
+}  // namespace rvp

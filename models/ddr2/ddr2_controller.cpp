@@ -1,0 +1,332 @@
+#include "ddr2/ddr2_controller.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace rvp::ddr2 {
+
+namespace {
+constexpr std::uint64_t kRefreshOwner = ~std::uint64_t{0};
+}  // namespace
+
+const char* mapping_name(AddressMapping mapping) {
+    switch (mapping) {
+    case AddressMapping::RowBankColumn: return "row_bank_column";
+    case AddressMapping::BankRowColumn: return "bank_row_column";
+    case AddressMapping::RowColumnBank: return "row_column_bank";
+    }
+    return "?";
+}
+
+const char* policy_name(PagePolicy policy) { return policy == PagePolicy::Open ? "open" : "closed"; }
+
+const char* command_name(CommandKind kind) {
+    switch (kind) {
+    case CommandKind::ACT: return "ACT";
+    case CommandKind::RD: return "RD";
+    case CommandKind::WR: return "WR";
+    case CommandKind::PRE: return "PRE";
+    case CommandKind::PREA: return "PREA";
+    case CommandKind::REF: return "REF";
+    }
+    return "?";
+}
+
+const char* outcome_name(RowOutcome outcome) {
+    switch (outcome) {
+    case RowOutcome::Hit: return "hit";
+    case RowOutcome::Miss: return "miss";
+    case RowOutcome::Conflict: return "conflict";
+    }
+    return "?";
+}
+
+Location decode(std::uint64_t address, AddressMapping mapping) {
+    const std::uint64_t beat = address / Geometry::beat_bytes;
+    Location l;
+    switch (mapping) {
+    case AddressMapping::RowBankColumn:
+        l.column = static_cast<int>(beat & 1023);
+        l.bank = static_cast<int>((beat >> 10) & 3);
+        l.row = static_cast<int>((beat >> 12) & 8191);
+        break;
+    case AddressMapping::BankRowColumn:
+        l.column = static_cast<int>(beat & 1023);
+        l.row = static_cast<int>((beat >> 10) & 8191);
+        l.bank = static_cast<int>((beat >> 23) & 3);
+        break;
+    case AddressMapping::RowColumnBank:
+        l.column = static_cast<int>((beat & 7) | (((beat >> 5) & 127) << 3));
+        l.bank = static_cast<int>((beat >> 3) & 3);
+        l.row = static_cast<int>((beat >> 12) & 8191);
+        break;
+    }
+    return l;
+}
+
+std::vector<config::KeySpec> ControllerConfig::key_specs() {
+    using config::Kind;
+    return {{"address_mapping", Kind::Choice, "row_bank_column", "", "",
+             {"row_bank_column", "bank_row_column", "row_column_bank"},
+             "Byte offset to DRAM address, fields from the top: row|bank|column (8 KiB rows in turn), "
+             "bank|row|column (64 MiB per bank), row|column|bank (64-byte blocks rotate over the banks)"},
+            {"page_policy", Kind::Choice, "open", "", "", {"open", "closed"},
+             "open: a row stays open until another row of its bank is needed; closed: precharge after each access"}};
+}
+
+ControllerConfig ControllerConfig::from_section(const config::Section& section) {
+    ControllerConfig c;
+    c.timing = Timing::from_section(section);
+    const std::string& mapping = section.string("address_mapping");
+    c.mapping = mapping == "bank_row_column"   ? AddressMapping::BankRowColumn
+                : mapping == "row_column_bank" ? AddressMapping::RowColumnBank
+                                               : AddressMapping::RowBankColumn;
+    c.policy = section.string("page_policy") == "closed" ? PagePolicy::Closed : PagePolicy::Open;
+    return c;
+}
+
+Controller::Controller(const ControllerConfig& config)
+    : config_(config), next_refresh_due_(config.timing.tREFI), slots_(kSlots, -1) {}
+
+Controller::Source Controller::classify(const Bound& b) const {
+    if (b.owner == current_) return b.command < 0 ? Source::Arrival : Source::Own;
+    if (b.owner == kRefreshOwner) return Source::Refresh;
+    return b.bank_state ? Source::OtherBank : Source::OtherShared;
+}
+
+void Controller::raise(Bound& best, const Bound& candidate) const {
+    if (candidate.cycle > best.cycle ||
+        (candidate.cycle == best.cycle && classify(candidate) < classify(best)))
+        best = candidate;
+}
+
+std::int64_t Controller::free_slot(std::int64_t cycle) const {
+    while (slots_[static_cast<std::size_t>(cycle) % kSlots] == cycle) ++cycle;
+    return cycle;
+}
+
+void Controller::occupy(std::int64_t cycle) { slots_[static_cast<std::size_t>(cycle) % kSlots] = cycle; }
+
+void Controller::log(CommandKind kind, std::int64_t cycle, int bank, int row, int column) {
+    if (log_) log_->push_back({cycle, kind, bank, row, column});
+}
+
+Controller::BurstPlan Controller::plan(const Location& where, bool is_write, bool close_after,
+                                       std::int64_t arrival) const {
+    const Timing& t = config_.timing;
+    const Bank& bank = banks_[static_cast<std::size_t>(where.bank)];
+    BurstPlan p;
+    p.where = where;
+    p.outcome = bank.open_row == where.row ? RowOutcome::Hit
+                : bank.open_row < 0        ? RowOutcome::Miss
+                                           : RowOutcome::Conflict;
+    const int base = static_cast<int>(own_.size());  // own_ index of p.commands[0]
+    const Bound at_arrival{arrival, current_, -1, false};
+    auto add = [&](CommandKind kind, const Bound& bound) {
+        const std::int64_t cycle = free_slot(bound.cycle);
+        p.commands[static_cast<std::size_t>(p.count)] = {kind, cycle, bound, classify(bound)};
+        return base + p.count++;
+    };
+    auto cycle_of = [&](int own_index) { return p.commands[static_cast<std::size_t>(own_index - base)].cycle; };
+
+    Bound column = bank.next_column;
+    std::int64_t act_cycle = -1;
+    int act_index = -1;
+    if (p.outcome != RowOutcome::Hit) {
+        Bound act = at_arrival;
+        raise(act, bank.next_act);
+        if (p.outcome == RowOutcome::Conflict) {
+            Bound pre = at_arrival;
+            raise(pre, bank.next_pre);
+            const int pre_index = add(CommandKind::PRE, pre);
+            raise(act, {cycle_of(pre_index) + t.tRP, current_, pre_index, true});
+        }
+        raise(act, act_to_act_);
+        const Bound& oldest = last_acts_[static_cast<std::size_t>(act_ring_)];
+        raise(act, {oldest.cycle + t.tFAW, oldest.owner, oldest.command, false});
+        act_index = add(CommandKind::ACT, act);
+        act_cycle = cycle_of(act_index);
+        column = {act_cycle + t.tRCD - t.AL, current_, act_index, true};
+    }
+
+    Bound cas = at_arrival;
+    raise(cas, column);
+    raise(cas, column_to_column_);
+    if (is_write) {
+        // Read-to-write needs one idle clock on the data bus (JEDEC: RD to WR = BL/2 + 2 clocks).
+        const int gap = last_data_was_write_ ? 0 : 1;
+        raise(cas, {data_free_.cycle + gap - t.WL, data_free_.owner, data_free_.command, false});
+    } else {
+        raise(cas, {data_free_.cycle - t.RL, data_free_.owner, data_free_.command, false});
+        // tWTR runs from the end of write data to the internal READ (AL after the command).
+        raise(cas, {write_data_end_.cycle + t.tWTR - t.AL, write_data_end_.owner, write_data_end_.command, false});
+    }
+    p.column_index = add(is_write ? CommandKind::WR : CommandKind::RD, cas);
+    const std::int64_t cas_cycle = cycle_of(p.column_index);
+    p.data_end = cas_cycle + (is_write ? t.WL : t.RL) + t.burst_clocks();
+
+    if (close_after) {
+        Bound pre = {cas_cycle + (is_write ? t.write_to_precharge() : t.read_to_precharge()), current_,
+                     p.column_index, true};
+        raise(pre, act_cycle >= 0 ? Bound{act_cycle + t.tRAS, current_, act_index, true} : bank.next_pre);
+        add(CommandKind::PRE, pre);
+    }
+    return p;
+}
+
+void Controller::commit(const BurstPlan& p, bool is_write) {
+    const Timing& t = config_.timing;
+    Bank& bank = banks_[static_cast<std::size_t>(p.where.bank)];
+    const int base = static_cast<int>(own_.size());
+    for (int i = 0; i < p.count; ++i) {
+        const Planned& c = p.commands[static_cast<std::size_t>(i)];
+        const int index = base + i;
+        occupy(c.cycle);
+        own_.push_back(c);
+        switch (c.kind) {
+        case CommandKind::PRE:
+            log(c.kind, c.cycle, p.where.bank, bank.open_row, -1);
+            bank.open_row = -1;
+            raise(bank.next_act, {c.cycle + t.tRP, current_, index, true});
+            break;
+        case CommandKind::ACT:
+            log(c.kind, c.cycle, p.where.bank, p.where.row, -1);
+            bank.open_row = p.where.row;
+            raise(bank.next_act, {c.cycle + t.tRC, current_, index, true});
+            bank.next_pre = {c.cycle + t.tRAS, current_, index, true};
+            bank.next_column = {c.cycle + t.tRCD - t.AL, current_, index, true};
+            act_to_act_ = {c.cycle + t.tRRD, current_, index, false};
+            last_acts_[static_cast<std::size_t>(act_ring_)] = {c.cycle, current_, index, false};
+            act_ring_ = (act_ring_ + 1) % 4;
+            break;
+        case CommandKind::RD:
+        case CommandKind::WR: {
+            log(c.kind, c.cycle, p.where.bank, p.where.row, p.where.column);
+            column_to_column_ = {c.cycle + t.tCCD, current_, index, false};
+            raise(bank.next_pre, {c.cycle + (is_write ? t.write_to_precharge() : t.read_to_precharge()), current_,
+                                  index, true});
+            data_free_ = {p.data_end, current_, index, false};
+            last_data_was_write_ = is_write;
+            if (is_write) write_data_end_ = {p.data_end, current_, index, false};
+            break;
+        }
+        default: break;
+        }
+    }
+    ++stats_.bursts;
+    stats_.data_cycles += static_cast<std::uint64_t>(t.burst_clocks());
+    if (p.outcome == RowOutcome::Hit) ++stats_.hits;
+    else if (p.outcome == RowOutcome::Miss) ++stats_.misses;
+    else ++stats_.conflicts;
+}
+
+void Controller::refresh() {
+    const Timing& t = config_.timing;
+    const Bound due{next_refresh_due_, kRefreshOwner, -1, true};
+    bool any_open = false;
+    Bound precharge = due;
+    for (const Bank& b : banks_)
+        if (b.open_row >= 0) {
+            any_open = true;
+            raise(precharge, b.next_pre);
+        }
+    if (any_open) {
+        const std::int64_t cycle = free_slot(precharge.cycle);
+        occupy(cycle);
+        log(CommandKind::PREA, cycle, -1, -1, -1);
+        for (Bank& b : banks_) {
+            b.open_row = -1;
+            raise(b.next_act, {cycle + t.tRP, kRefreshOwner, -1, true});
+        }
+    }
+    Bound ref = due;
+    for (const Bank& b : banks_) raise(ref, b.next_act);
+    raise(ref, refresh_done_);
+    const std::int64_t cycle = free_slot(ref.cycle);
+    occupy(cycle);
+    log(CommandKind::REF, cycle, -1, -1, -1);
+    refresh_done_ = {cycle + t.tRFC, kRefreshOwner, -1, true};
+    for (Bank& b : banks_) b.next_act = refresh_done_;
+    next_refresh_due_ += t.tREFI;
+    ++stats_.refreshes;
+}
+
+void Controller::refresh_until(std::int64_t cycle) {
+    current_ = 0;
+    while (next_refresh_due_ <= cycle) refresh();
+}
+
+AccessResult Controller::access(std::int64_t arrival, std::uint64_t address, bool is_write, std::uint64_t length) {
+    if (length == 0) throw std::invalid_argument("DDR2 access of zero bytes");
+    if (address >= Geometry::capacity || length > Geometry::capacity - address)
+        throw std::invalid_argument("DDR2 access beyond the 256 MiB capacity");
+    const Timing& t = config_.timing;
+    const std::uint64_t burst_bytes = static_cast<std::uint64_t>(t.burst_bytes());
+    const std::uint64_t first = address / burst_bytes, last = (address + length - 1) / burst_bytes;
+
+    ++current_;
+    if (current_ == kRefreshOwner) current_ = 1;
+    own_.clear();
+    AccessResult r;
+    r.arrival = arrival;
+    std::int64_t data_end = arrival;
+    int last_column_index = 0;
+    for (std::uint64_t burst = first; burst <= last; ++burst) {
+        const Location where = decode(burst * burst_bytes, config_.mapping);
+        // Closed page: precharge once the access leaves this bank's row.
+        bool close_after = false;
+        if (config_.policy == PagePolicy::Closed) {
+            if (burst == last) close_after = true;
+            else {
+                const Location next = decode((burst + 1) * burst_bytes, config_.mapping);
+                close_after = next.bank != where.bank || next.row != where.row;
+            }
+        }
+        BurstPlan p = plan(where, is_write, close_after, arrival);
+        // A refresh due before this burst's first command goes first (refresh is never postponed
+        // behind new work; an access already under way finishes its burst).
+        while (p.commands[0].cycle >= next_refresh_due_) {
+            refresh();
+            p = plan(where, is_write, close_after, arrival);
+        }
+        if (burst == first) {
+            r.first_command = p.commands[0].cycle;
+            r.outcome = p.outcome;
+        }
+        last_column_index = p.column_index;
+        commit(p, is_write);
+        data_end = p.data_end;
+        ++r.bursts;
+        if (p.outcome == RowOutcome::Hit) ++r.hits;
+        else if (p.outcome == RowOutcome::Miss) ++r.misses;
+        else ++r.conflicts;
+    }
+    r.completion = data_end;
+    r.last_column = own_[static_cast<std::size_t>(last_column_index)].cycle;
+
+    // Walk the critical path back from the last data beat to the arrival.
+    r.transfer_cycles = data_end - r.last_column;
+    int index = last_column_index;
+    for (;;) {
+        const Planned& c = own_[static_cast<std::size_t>(index)];
+        r.queue_cycles += c.cycle - c.bound.cycle;  // command bus taken by another command
+        const std::int64_t at = c.bound.cycle;
+        const Source source = c.source;
+        if (source == Source::Arrival) break;
+        if (source == Source::Refresh) { r.refresh_cycles += at - arrival; break; }
+        if (source == Source::OtherBank) { r.bank_cycles += at - arrival; break; }
+        if (source == Source::OtherShared) { r.queue_cycles += at - arrival; break; }
+        const Planned& before = own_[static_cast<std::size_t>(c.bound.command)];
+        const bool column_after_column = (c.kind == CommandKind::RD || c.kind == CommandKind::WR) &&
+                                         (before.kind == CommandKind::RD || before.kind == CommandKind::WR);
+        (column_after_column ? r.transfer_cycles : r.bank_cycles) += at - before.cycle;
+        index = c.bound.command;
+    }
+
+    if (is_write) ++stats_.writes;
+    else ++stats_.reads;
+    stats_.bytes += length;
+    return r;
+}
+
+}  // namespace rvp::ddr2

@@ -1,0 +1,175 @@
+// The DDR2 memory controller and the SODIMM's bank state machines, loosely timed: each access is
+// scheduled when it is handed in (no per-clock process). Per bank it keeps the open row and the
+// earliest cycle each command may issue; across banks the ACT spacing (tRRD, tFAW), the column
+// spacing (tCCD), the data bus (RL/WL, read/write turnaround, tWTR) and the command bus (one command
+// per clock). Refresh is due every tREFI: all banks are precharged (PREA), REF issues, and nothing
+// activates for tRFC. Accesses are served first come, first served in the order they are handed in;
+// PRE/ACT for an access may issue while earlier accesses are still transferring (bank parallelism),
+// column commands and data stay in order. Cycle 0 is the first clock; cycles are tCK long.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ddr2/ddr2_timing.h"
+#include "vp/config/config.h"
+
+namespace rvp::ddr2 {
+
+// MT4HTF3264HY: 4 banks x 8192 rows x 1024 columns of 64 bits (four x16 dies side by side).
+struct Geometry {
+    static constexpr int banks = 4;
+    static constexpr int rows = 8192;
+    static constexpr int columns = 1024;
+    static constexpr int beat_bytes = 8;
+    static constexpr std::uint64_t capacity = std::uint64_t{banks} * rows * columns * beat_bytes;  // 256 MiB
+};
+
+// How a byte offset splits into row, bank and column (fields from the most significant bit down;
+// the 3 lowest bits select the byte within a 64-bit beat).
+enum class AddressMapping {
+    RowBankColumn,  // row | bank | column: an 8 KiB row, then the next bank (sequential streams stay in a row)
+    BankRowColumn,  // bank | row | column: each bank holds one contiguous 64 MiB quarter
+    RowColumnBank,  // row | column[9:3] | bank | column[2:0]: consecutive 64-byte blocks rotate over the banks
+};
+enum class PagePolicy { Open, Closed };  // closed: precharge as soon as an access is done with its row
+
+const char* mapping_name(AddressMapping mapping);
+const char* policy_name(PagePolicy policy);
+
+struct Location {
+    int bank = 0;
+    int row = 0;
+    int column = 0;
+};
+Location decode(std::uint64_t address, AddressMapping mapping);
+
+struct ControllerConfig {
+    Timing timing = Timing::defaults();
+    AddressMapping mapping = AddressMapping::RowBankColumn;
+    PagePolicy policy = PagePolicy::Open;
+    // Keys address_mapping and page_policy plus the timing rows of model "ddr2".
+    static ControllerConfig from_section(const config::Section& section);
+    static std::vector<config::KeySpec> key_specs();  // address_mapping, page_policy
+};
+
+enum class CommandKind { ACT, RD, WR, PRE, PREA, REF };
+const char* command_name(CommandKind kind);
+
+struct Command {
+    std::int64_t cycle = 0;
+    CommandKind kind = CommandKind::ACT;
+    int bank = -1;  // -1 for PREA and REF (all banks)
+    int row = -1;   // ACT, RD, WR, PRE (the row being closed)
+    int column = -1;
+};
+
+enum class RowOutcome { Hit, Miss, Conflict };
+const char* outcome_name(RowOutcome outcome);
+
+// One access: when it completes and where its time went. The four parts sum to
+// completion - arrival. They follow the critical path back from the last data beat: data beats and
+// CAS latency are transfer; tRCD/tRP/tRAS/tRC of the accessed bank are bank; waiting for tRFC is
+// refresh; waiting for shared resources another access holds (command and data bus, tRRD, tFAW,
+// tCCD, tWTR) is queue.
+struct AccessResult {
+    std::int64_t arrival = 0;
+    std::int64_t first_command = 0;
+    std::int64_t last_column = 0;  // cycle of the access's last RD/WR
+    std::int64_t completion = 0;   // cycle after the last data beat
+    std::int64_t queue_cycles = 0, refresh_cycles = 0, bank_cycles = 0, transfer_cycles = 0;
+    unsigned bursts = 0, hits = 0, misses = 0, conflicts = 0;  // per burst
+    RowOutcome outcome = RowOutcome::Hit;                     // of the first burst
+    std::int64_t latency() const { return completion - arrival; }
+};
+
+struct ControllerStats {
+    std::uint64_t reads = 0, writes = 0, bytes = 0, bursts = 0;
+    std::uint64_t hits = 0, misses = 0, conflicts = 0, refreshes = 0;
+    std::uint64_t data_cycles = 0;  // clocks the data bus carried data
+};
+
+class Controller {
+public:
+    explicit Controller(const ControllerConfig& config);
+
+    // Schedules an access of `length` bytes at byte offset `address` that reaches the controller at
+    // cycle `arrival`. Throws std::invalid_argument for length 0 or bytes beyond the capacity.
+    AccessResult access(std::int64_t arrival, std::uint64_t address, bool is_write, std::uint64_t length);
+    // Issues every refresh due at or before `cycle` (e.g. at the end of a run).
+    void refresh_until(std::int64_t cycle);
+
+    // Appends every command issued from now on to `log` (nullptr: no log, the default).
+    void set_command_log(std::vector<Command>* log) { log_ = log; }
+
+    const ControllerConfig& config() const { return config_; }
+    const Timing& timing() const { return config_.timing; }
+    const ControllerStats& stats() const { return stats_; }
+    std::int64_t next_refresh_due() const { return next_refresh_due_; }
+
+private:
+    // Where the earliest cycle of a command came from, to attribute waiting time.
+    enum class Source : std::uint8_t { Arrival, Own, Refresh, OtherBank, OtherShared };
+    // A lower bound on a command's cycle: `owner` is the access (or refresh) whose command set it,
+    // `command` that command's index in the owner's list; `bank_state` says whether the bound
+    // belongs to the bank (else to a shared resource).
+    struct Bound {
+        std::int64_t cycle = -1'000'000;
+        std::uint64_t owner = 0;
+        int command = -1;
+        bool bank_state = false;
+    };
+    struct Planned {
+        CommandKind kind;
+        std::int64_t cycle;
+        Bound bound;    // the bound that decided the cycle (before command-bus bumps)
+        Source source;
+    };
+    struct BurstPlan {
+        Location where;
+        RowOutcome outcome = RowOutcome::Hit;
+        std::array<Planned, 4> commands{};
+        int count = 0;
+        int column_index = 0;  // own_ index the RD/WR gets when committed
+        std::int64_t data_end = 0;
+    };
+    struct Bank {
+        int open_row = -1;
+        Bound next_act, next_pre, next_column;
+    };
+
+    BurstPlan plan(const Location& where, bool is_write, bool close_after, std::int64_t arrival) const;
+    void commit(const BurstPlan& plan, bool is_write);
+    void refresh();
+    std::int64_t free_slot(std::int64_t cycle) const;
+    void occupy(std::int64_t cycle);
+    Source classify(const Bound& bound) const;
+    // Raises `best` to `candidate` when later (on a tie the more explanatory source wins).
+    void raise(Bound& best, const Bound& candidate) const;
+    void log(CommandKind kind, std::int64_t cycle, int bank, int row, int column);
+
+    ControllerConfig config_;
+    ControllerStats stats_;
+    std::vector<Command>* log_ = nullptr;
+    std::array<Bank, Geometry::banks> banks_{};
+    Bound act_to_act_;                 // last ACT + tRRD
+    std::array<Bound, 4> last_acts_{}; // the last four ACTs (ring), for tFAW
+    int act_ring_ = 0;
+    Bound column_to_column_;           // last RD/WR + tCCD
+    Bound data_free_;                  // end of the last data burst
+    bool last_data_was_write_ = false;
+    Bound write_data_end_;             // end of the last write burst (tWTR)
+    Bound refresh_done_;               // last REF + tRFC
+    std::int64_t next_refresh_due_;
+    // Command bus: slot[c % size] == c when cycle c carries a command. Commands land at most a few
+    // refresh intervals behind the newest one, far less than the ring holds.
+    static constexpr std::size_t kSlots = 1u << 14;
+    std::vector<std::int64_t> slots_;
+    // The access being scheduled: its id and its commands (the critical-path walk reads them).
+    std::uint64_t current_ = 0;
+    std::vector<Planned> own_;
+};
+
+}  // namespace rvp::ddr2

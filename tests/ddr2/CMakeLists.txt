@@ -1,0 +1,28 @@
+# DDR2: timing table, controller (exact latencies, command legality), SystemC model, trace command.
+rvp_add_gtest(test_ddr2_timing SOURCES test_ddr2_timing.cpp LIBS rvp_ddr2)
+rvp_add_gtest(test_ddr2_controller SOURCES test_ddr2_controller.cpp LIBS rvp_ddr2)
+rvp_add_gtest(test_ddr2 SOURCES test_ddr2.cpp LIBS rvp_ddr2)
+
+# robot-vp ddr2 trace: exit codes and messages (the scenario tests' runner checks code and output).
+set(DDR2_BAD ${CMAKE_CURRENT_SOURCE_DIR}/bad)
+rvp_cli_test(ddr2_trace.example 0 "30 accesses.*p99.*bandwidth .* MB/s of 4266.7 MB/s peak" ddr2 trace
+               ${CMAKE_SOURCE_DIR}/models/ddr2/examples/camera_and_cpu.trace
+               --json ${CMAKE_CURRENT_BINARY_DIR}/camera_and_cpu.json)
+rvp_cli_test(ddr2_trace.closed_page 0 "closed page.*row hits 0," ddr2 trace
+               ${CMAKE_SOURCE_DIR}/models/ddr2/examples/camera_and_cpu.trace
+               --set ddr2.page_policy=closed --set ddr2.address_mapping=row_column_bank)
+rvp_cli_test(ddr2_trace.bad_direction 2
+               "bad_direction.trace:4: 'X' is not R or W, expected 'cycle address R\\|W size'" ddr2 trace
+               ${DDR2_BAD}/bad_direction.trace)
+rvp_cli_test(ddr2_trace.bad_fields 2 "bad_fields.trace:2: 3 fields, expected" ddr2 trace ${DDR2_BAD}/bad_fields.trace)
+rvp_cli_test(ddr2_trace.bad_address 2 "bad_address.trace:1: bytes 0x10000000 .. 0x1000003f lie outside" ddr2 trace
+               ${DDR2_BAD}/bad_address.trace)
+rvp_cli_test(ddr2_trace.bad_cycle_order 2 "bad_cycle_order.trace:2: cycle 5 is before the previous" ddr2 trace
+               ${DDR2_BAD}/bad_cycle_order.trace)
+rvp_cli_test(ddr2_trace.bad_size 2 "bad_size.trace:1: size '0x40' is not a positive" ddr2 trace
+               ${DDR2_BAD}/bad_size.trace)
+rvp_cli_test(ddr2_trace.missing_file 2 "no_such.trace: cannot open" ddr2 trace ${DDR2_BAD}/no_such.trace)
+rvp_cli_test(ddr2_trace.contradicting_keys 2 "ddr2.tRC = 50ns \\(from --set ddr2.tRC=50ns\\).*ddr2.tRAS = 45ns" ddr2 trace
+               ${CMAKE_SOURCE_DIR}/models/ddr2/examples/camera_and_cpu.trace --set ddr2.tRC=50ns)
+rvp_cli_test(ddr2_trace.bad_key 2 "unknown key 'tRCX' in 'ddr2'" ddr2 trace
+               ${CMAKE_SOURCE_DIR}/models/ddr2/examples/camera_and_cpu.trace --set ddr2.tRCX=1ns)

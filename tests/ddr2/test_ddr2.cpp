@@ -1,0 +1,212 @@
+// The SystemC model: functional mode unchanged (latency, DMI), address errors, timed latency and
+// its breakdown, arbitration order (round robin vs fixed priority), posted writes and queue depth.
+// Timing as in test_ddr2_controller.cpp: tCK = 3.75 ns, tRCD = 4, RL = 4, WL = 3, BL/2 = 4 clocks.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <vector>
+
+#include <tlm_utils/simple_initiator_socket.h>
+
+#include "common/input_error.h"
+#include "ddr2/ddr2.h"
+#include "ddr2_test_config.h"
+
+using namespace rvp;
+using sc_core::sc_time;
+using sc_core::SC_NS;
+
+namespace {
+
+sc_time clocks(double n) { return sc_time(3.75 * n, SC_NS); }
+
+// An initiator whose thread runs the test's script.
+struct Initiator : sc_core::sc_module {
+    tlm_utils::simple_initiator_socket<Initiator> socket;
+    std::function<void(Initiator&)> script;
+    SC_HAS_PROCESS(Initiator);
+    Initiator(sc_core::sc_module_name name, std::function<void(Initiator&)> s)
+        : sc_module(name), socket("socket"), script(std::move(s)) {
+        SC_THREAD(run);
+    }
+    void run() { script(*this); }
+
+    tlm::tlm_response_status access(tlm::tlm_command command, std::uint64_t address, void* data, unsigned length,
+                                    sc_time delay = sc_core::SC_ZERO_TIME, Ddr2AccessInfo* info = nullptr) {
+        tlm::tlm_generic_payload trans;
+        trans.set_command(command);
+        trans.set_address(address);
+        trans.set_data_ptr(static_cast<unsigned char*>(data));
+        trans.set_data_length(length);
+        trans.set_streaming_width(length);
+        trans.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+        if (info) trans.set_extension(info);
+        socket->b_transport(trans, delay);
+        if (info) trans.clear_extension(info);
+        last_delay = delay;
+        return trans.get_response_status();
+    }
+    sc_time last_delay;
+};
+
+}  // namespace
+
+TEST(Ddr2, FunctionalModeAnnotatesLatencyAndGrantsDmi) {
+    test::Ddr2Settings s;
+    Ddr2 ddr2("ddr2", s.section());
+    std::uint32_t value = 0x12345678, back = 0;
+    bool dmi = false;
+    sc_time read_delay, returned_at;
+    Initiator cpu("cpu", [&](Initiator& i) {
+        i.access(tlm::TLM_WRITE_COMMAND, 0x100, &value, 4);
+        i.access(tlm::TLM_READ_COMMAND, 0x100, &back, 4);
+        read_delay = i.last_delay;
+        returned_at = sc_core::sc_time_stamp();
+        tlm::tlm_generic_payload trans;
+        trans.set_address(0x100);
+        tlm::tlm_dmi d;
+        dmi = i.socket->get_direct_mem_ptr(trans, d) && d.is_read_write_allowed() &&
+              d.get_end_address() == Ddr2::capacity - 1;
+    });
+    cpu.socket.bind(ddr2.socket);
+    sc_core::sc_start();
+    EXPECT_EQ(back, value);
+    EXPECT_EQ(read_delay, sc_time(60, SC_NS));  // annotated, not waited
+    EXPECT_EQ(returned_at, sc_core::SC_ZERO_TIME);
+    EXPECT_TRUE(dmi);
+    EXPECT_EQ(ddr2.metrics()["dmi_grants"], 1);
+    EXPECT_EQ(ddr2.metrics()["reads"], 1);
+}
+
+TEST(Ddr2, OutOfWindowAndEmptyAccessesAreAddressErrors) {
+    // The bounds check comes before the functional/timed split, so the timed model covers both.
+    test::Ddr2Settings s(test::Overrides{{"model", "timed"}});
+    Ddr2 ddr2("ddr2", s.section());
+    std::vector<tlm::tlm_response_status> answers;
+    Initiator cpu("cpu", [&](Initiator& i) {
+        std::uint64_t word = 0;
+        answers.push_back(i.access(tlm::TLM_READ_COMMAND, Ddr2::capacity, &word, 4));
+        answers.push_back(i.access(tlm::TLM_WRITE_COMMAND, Ddr2::capacity - 4, &word, 8));
+        answers.push_back(i.access(tlm::TLM_READ_COMMAND, 0, &word, 0));
+        answers.push_back(i.access(tlm::TLM_READ_COMMAND, Ddr2::capacity - 8, &word, 8));
+    });
+    cpu.socket.bind(ddr2.socket);
+    sc_core::sc_start();
+    ASSERT_EQ(answers.size(), 4u);
+    EXPECT_EQ(answers[0], tlm::TLM_ADDRESS_ERROR_RESPONSE);
+    EXPECT_EQ(answers[1], tlm::TLM_ADDRESS_ERROR_RESPONSE);
+    EXPECT_EQ(answers[2], tlm::TLM_ADDRESS_ERROR_RESPONSE);
+    EXPECT_EQ(answers[3], tlm::TLM_OK_RESPONSE);
+    EXPECT_EQ(ddr2.metrics()["errors"], 3);
+}
+
+TEST(Ddr2, TimedReadTakesTheBankStateMachinesLatency) {
+    // The request arrives at 100 clocks (375 ns, its annotated delay): ACT 100, RD 104, done 112 ->
+    // the read returns at 420 ns; 12 clocks = tRCD (bank) + RL + BL/2 (transfer). A second read of the
+    // open row at 200 clocks: RD 200, done 208 (hit).
+    test::Ddr2Settings s(test::Overrides{{"model", "timed"}});
+    Ddr2 ddr2("ddr2", s.section());
+    Ddr2AccessInfo first, second;
+    sc_time first_done, second_done;
+    bool dmi = true;
+    Initiator cpu("cpu", [&](Initiator& i) {
+        std::uint8_t data[64] = {};
+        i.access(tlm::TLM_READ_COMMAND, 0, data, 64, clocks(100), &first);
+        first_done = sc_core::sc_time_stamp();
+        i.access(tlm::TLM_READ_COMMAND, 64, data, 64, clocks(200) - first_done, &second);
+        second_done = sc_core::sc_time_stamp();
+        tlm::tlm_generic_payload trans;
+        tlm::tlm_dmi d;
+        dmi = i.socket->get_direct_mem_ptr(trans, d);
+    });
+    cpu.socket.bind(ddr2.socket);
+    sc_core::sc_start();
+    EXPECT_EQ(first_done, clocks(112));
+    EXPECT_TRUE(first.timed);
+    EXPECT_EQ(first.outcome, ddr2::RowOutcome::Miss);
+    EXPECT_EQ(first.latency, clocks(12));
+    EXPECT_EQ(first.bank_wait, clocks(4));
+    EXPECT_EQ(first.transfer, clocks(8));
+    EXPECT_EQ(first.queue_wait + first.refresh_wait + first.bank_wait + first.transfer + first.port_wait,
+              first.latency);
+    EXPECT_EQ(second_done, clocks(208));
+    EXPECT_EQ(second.outcome, ddr2::RowOutcome::Hit);
+    EXPECT_FALSE(dmi);
+    EXPECT_EQ(ddr2.metrics()["row_hits"], 1);
+    EXPECT_EQ(ddr2.metrics()["row_misses"], 1);
+}
+
+namespace {
+// Two initiators each post three 64-byte writes at time 0: initiator 0 to bank 0, initiator 1 to
+// bank 1. All six wait when the controller takes its first request; the bank of each WR in the
+// command log shows the order the arbiter chose.
+std::vector<int> write_order(const char* arbitration) {
+    test::Ddr2Settings s(test::Overrides{{"model", "timed"}, {"ports", "2"}, {"arbitration", arbitration}});
+    Ddr2 ddr2("ddr2", s.section());
+    std::vector<ddr2::Command> log;
+    ddr2.set_command_log(&log);
+    auto writer = [](std::uint64_t base) {
+        return [base](Initiator& i) {
+            std::uint8_t data[64] = {};
+            for (int k = 0; k < 3; ++k) i.access(tlm::TLM_WRITE_COMMAND, base + 64u * k, data, 64);
+        };
+    };
+    Initiator camera("camera", writer(0)), harris("harris", writer(0x2000));
+    camera.socket.bind(ddr2.socket);  // binding 0 -> port 0
+    harris.socket.bind(ddr2.socket);  // binding 1 -> port 1
+    sc_core::sc_start();
+    std::vector<int> banks;
+    for (const auto& c : log)
+        if (c.kind == ddr2::CommandKind::WR) banks.push_back(c.bank);
+    EXPECT_EQ(ddr2.metrics()["ports"][0]["writes"], 3);
+    EXPECT_EQ(ddr2.metrics()["ports"][1]["writes"], 3);
+    return banks;
+}
+}  // namespace
+
+TEST(Ddr2, RoundRobinAlternatesBetweenPorts) {
+    EXPECT_EQ(write_order("round_robin"), (std::vector<int>{0, 1, 0, 1, 0, 1}));
+}
+
+TEST(Ddr2, FixedPriorityServesPortZeroFirst) {
+    EXPECT_EQ(write_order("fixed_priority"), (std::vector<int>{0, 0, 0, 1, 1, 1}));
+}
+
+TEST(Ddr2, PostedWritesReturnAtOnceUntilTheQueueIsFull) {
+    // queue_depth 2; five writes to one row at time 0. Writes 1 and 2 are queued at once; the
+    // controller takes write 1 at once (ACT 0, WR 4), so write 3 finds room at time 0 too. The next
+    // room opens when write 1's WR has issued (cycle 4 = 15 ns): write 4 returns then. Write 2's WR:
+    // after write 1's data (4 + WL 3 + BL/2 4 = 11) less WL, cycle 8 = 30 ns: write 5 returns then.
+    test::Ddr2Settings s(test::Overrides{{"model", "timed"}, {"queue_depth", "2"}});
+    Ddr2 ddr2("ddr2", s.section());
+    std::vector<sc_time> returned;
+    Ddr2AccessInfo info4;
+    sc_time read_done;
+    Initiator dma("dma", [&](Initiator& i) {
+        std::uint8_t data[64] = {};
+        for (int k = 0; k < 5; ++k) {
+            i.access(tlm::TLM_WRITE_COMMAND, 64u * k, data, 64, sc_core::SC_ZERO_TIME, k == 3 ? &info4 : nullptr);
+            returned.push_back(sc_core::sc_time_stamp());
+        }
+        // A read of write 1's bytes returns them (storage is functional) after the queued writes.
+        std::uint8_t back[4] = {1, 1, 1, 1};
+        i.access(tlm::TLM_READ_COMMAND, 0, back, 4);
+        read_done = sc_core::sc_time_stamp();
+        EXPECT_EQ(back[0], 0);
+    });
+    dma.socket.bind(ddr2.socket);
+    sc_core::sc_start();
+    EXPECT_EQ(returned, (std::vector<sc_time>{sc_core::SC_ZERO_TIME, sc_core::SC_ZERO_TIME, sc_core::SC_ZERO_TIME,
+                                              clocks(4), clocks(8)}));
+    EXPECT_TRUE(info4.posted);
+    EXPECT_EQ(info4.port_wait, clocks(4));
+    // Writes 2..5 issue WR every BL/2 from cycle 8: 8, 12, 16, 20; write 5's data ends 20 + WL + BL/2
+    // = 27. The read (a hit) may issue tWTR after that: RD 29, done 29 + RL + BL/2 = 37.
+    EXPECT_EQ(read_done, clocks(37));
+    EXPECT_EQ(ddr2.metrics()["writes"], 5);
+}
+
+TEST(Ddr2, ContradictingKeysStopConstruction) {
+    test::Ddr2Settings s(test::Overrides{{"tRC", "50ns"}});
+    EXPECT_THROW(Ddr2("ddr2", s.section()), InputError);
+}

@@ -1,0 +1,440 @@
+// The controller: exact latencies derived by hand from the datasheet values, and a command-legality
+// checker run over seeded random traffic for every address mapping and both page policies.
+//
+// Default timing in clocks at tCK = 3.75 ns (peripherals.md 4.2): tRCD = tRP = 4, tRAS = 12, tRC = 16,
+// tWR = 4, tWTR = 2, tRTP = 2, tRRD = 3, tFAW = 14, tCCD = 2, tRFC = 28, tREFI = 2080, CL = 4, AL = 0,
+// so RL = 4, WL = 3; BL = 8 -> 4 clocks of data, 64 bytes per burst. Mapping row|bank|column: bank
+// 1 starts at 0x2000, row 1 of bank 0 at 0x8000.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "ddr2/ddr2_controller.h"
+#include "ddr2_test_config.h"
+
+using namespace rvp;
+using namespace rvp::ddr2;
+
+namespace {
+
+constexpr std::uint64_t kBank1 = 0x2000, kRow1 = 0x8000;
+
+void expect_parts_sum(const AccessResult& r) {
+    EXPECT_EQ(r.queue_cycles + r.refresh_cycles + r.bank_cycles + r.transfer_cycles, r.latency());
+}
+
+std::vector<Command> of_kind(const std::vector<Command>& log, CommandKind kind) {
+    std::vector<Command> out;
+    for (const Command& c : log)
+        if (c.kind == kind) out.push_back(c);
+    return out;
+}
+
+}  // namespace
+
+TEST(Ddr2Controller, IsolatedReadOnPrechargedBank) {
+    // ACT at 100, RD at 100 + tRCD = 104, data 104 + RL = 108 .. 108 + BL/2 = 112: 4 + 4 + 4 = 12.
+    Controller c(test::controller_config());
+    std::vector<Command> log;
+    c.set_command_log(&log);
+    const AccessResult r = c.access(100, 0, false, 64);
+    EXPECT_EQ(r.completion, 112);
+    EXPECT_EQ(r.latency(), 12);
+    EXPECT_EQ(r.outcome, RowOutcome::Miss);
+    EXPECT_EQ(r.bank_cycles, 4);      // tRCD
+    EXPECT_EQ(r.transfer_cycles, 8);  // RL + BL/2
+    expect_parts_sum(r);
+    ASSERT_EQ(log.size(), 2u);
+    EXPECT_EQ(log[0].kind, CommandKind::ACT);
+    EXPECT_EQ(log[0].cycle, 100);
+    EXPECT_EQ(log[1].kind, CommandKind::RD);
+    EXPECT_EQ(log[1].cycle, 104);
+}
+
+TEST(Ddr2Controller, IsolatedWriteUsesWriteLatency) {
+    // ACT 100, WR 104, data from 104 + WL = 107 for BL/2: done at 111 -> tRCD + WL + BL/2 = 4 + 3 + 4 = 11.
+    Controller c(test::controller_config());
+    const AccessResult r = c.access(100, 0, true, 64);
+    EXPECT_EQ(r.latency(), 11);
+    EXPECT_EQ(r.bank_cycles, 4);
+    EXPECT_EQ(r.transfer_cycles, 7);
+    expect_parts_sum(r);
+}
+
+TEST(Ddr2Controller, RowHitIsCasLatencyPlusBurst) {
+    // Row 0 of bank 0 is open after the first read; the second read: RD at 200, done 200 + RL + BL/2 = 208.
+    Controller c(test::controller_config());
+    c.access(100, 0, false, 64);
+    const AccessResult r = c.access(200, 64, false, 64);
+    EXPECT_EQ(r.outcome, RowOutcome::Hit);
+    EXPECT_EQ(r.latency(), 8);
+    EXPECT_EQ(r.transfer_cycles, 8);
+    expect_parts_sum(r);
+}
+
+TEST(Ddr2Controller, RowMissInAnotherBankIsActPlusRead) {
+    // Bank 1 is precharged while bank 0 holds row 0: ACT 200, RD 204, done 212 (tRCD + RL + BL/2 = 12).
+    Controller c(test::controller_config());
+    c.access(100, 0, false, 64);
+    const AccessResult r = c.access(200, kBank1, false, 64);
+    EXPECT_EQ(r.outcome, RowOutcome::Miss);
+    EXPECT_EQ(r.latency(), 12);
+    EXPECT_EQ(r.bank_cycles, 4);
+}
+
+TEST(Ddr2Controller, RowConflictAddsPrechargeAndActivate) {
+    // Bank 0 has row 0 open (ACT 100, so tRAS ends at 112 and the read's PRE limit at
+    // 104 + AL + BL/2 - 2 + max(tRTP, 2) = 108; both long past at 200). Row 1: PRE 200, ACT 200 + tRP
+    // = 204, RD 204 + tRCD = 208, done 208 + RL + BL/2 = 216: tRP + tRCD + RL + BL/2 = 4 + 4 + 4 + 4 = 16.
+    Controller c(test::controller_config());
+    std::vector<Command> log;
+    c.set_command_log(&log);
+    c.access(100, 0, false, 64);
+    const AccessResult r = c.access(200, kRow1, false, 64);
+    EXPECT_EQ(r.outcome, RowOutcome::Conflict);
+    EXPECT_EQ(r.latency(), 16);
+    EXPECT_EQ(r.bank_cycles, 8);  // tRP + tRCD
+    EXPECT_EQ(r.transfer_cycles, 8);
+    expect_parts_sum(r);
+    const auto pre = of_kind(log, CommandKind::PRE), act = of_kind(log, CommandKind::ACT);
+    ASSERT_EQ(pre.size(), 1u);
+    EXPECT_EQ(pre[0].cycle, 200);
+    EXPECT_EQ(act.back().cycle, 204);
+}
+
+TEST(Ddr2Controller, RowConflictRightAfterActivateWaitsForRas) {
+    // Row 0 opened at 100; a conflict arriving at 101 cannot precharge before ACT + tRAS = 112;
+    // ACT 112 + tRP = 116 (= 100 + tRC too), RD 120, done 128: latency 27, all of it bank but RL + BL/2.
+    Controller c(test::controller_config());
+    c.access(100, 0, false, 64);
+    const AccessResult r = c.access(101, kRow1, false, 64);
+    EXPECT_EQ(r.completion, 128);
+    EXPECT_EQ(r.latency(), 27);
+    EXPECT_EQ(r.bank_cycles, 19);
+    EXPECT_EQ(r.transfer_cycles, 8);
+    expect_parts_sum(r);
+}
+
+TEST(Ddr2Controller, TwoBanksOverlapThroughRrd) {
+    // Both arrive at 100. Bank 0: ACT 100, RD 104, data 108..112. Bank 1: ACT 100 + tRRD = 103,
+    // tRCD allows RD at 107 but the data bus is busy until 112, so RD at 112 - RL = 108, data 112..116.
+    // Done at 116: 16 cycles for both instead of 12 + 12 one after the other.
+    Controller c(test::controller_config());
+    std::vector<Command> log;
+    c.set_command_log(&log);
+    const AccessResult a = c.access(100, 0, false, 64);
+    const AccessResult b = c.access(100, kBank1, false, 64);
+    EXPECT_EQ(a.completion, 112);
+    EXPECT_EQ(b.completion, 116);
+    const auto act = of_kind(log, CommandKind::ACT), rd = of_kind(log, CommandKind::RD);
+    ASSERT_EQ(act.size(), 2u);
+    EXPECT_EQ(act[1].cycle, 103);
+    EXPECT_EQ(rd[1].cycle, 108);
+    EXPECT_EQ(b.queue_cycles, 8);  // the data bus held by the first read
+    expect_parts_sum(b);
+}
+
+TEST(Ddr2Controller, ReadAfterWriteWaitsForWtr) {
+    // Write: ACT 100, WR 104, data 107..111. A read of the same row arriving at 105: the internal READ
+    // may start tWTR after the write data, 111 + 2 = 113 (AL = 0); data 117..121. Latency 16.
+    Controller c(test::controller_config());
+    c.access(100, 0, true, 64);
+    const AccessResult r = c.access(105, 64, false, 64);
+    EXPECT_EQ(r.outcome, RowOutcome::Hit);
+    EXPECT_EQ(r.completion, 121);
+    EXPECT_EQ(r.queue_cycles, 8);
+    expect_parts_sum(r);
+}
+
+TEST(Ddr2Controller, WriteAfterReadLeavesOneIdleDataClock) {
+    // Read: ACT 100, RD 104, data 108..112. Write arriving at 105: WR >= RD + BL/2 + 2 = 110, data
+    // 110 + WL = 113 .. 117 (one idle clock after the read's data). Done 117.
+    Controller c(test::controller_config());
+    c.access(100, 0, false, 64);
+    const AccessResult w = c.access(105, 64, true, 64);
+    EXPECT_EQ(w.completion, 117);
+    expect_parts_sum(w);
+}
+
+TEST(Ddr2Controller, RequestDuringRefreshWaitsForRfc) {
+    // Refresh 1 is due at tREFI = 2080 with all banks precharged: REF at 2080, busy until 2080 + tRFC =
+    // 2108. A read arriving at 2090: ACT 2108, RD 2112, done 2120. Latency 30 = 18 (refresh) + 4 (tRCD)
+    // + 8 (RL + BL/2).
+    Controller c(test::controller_config());
+    std::vector<Command> log;
+    c.set_command_log(&log);
+    const AccessResult r = c.access(2090, 0, false, 64);
+    EXPECT_EQ(r.completion, 2120);
+    EXPECT_EQ(r.refresh_cycles, 18);
+    EXPECT_EQ(r.bank_cycles, 4);
+    EXPECT_EQ(r.transfer_cycles, 8);
+    expect_parts_sum(r);
+    const auto ref = of_kind(log, CommandKind::REF);
+    ASSERT_EQ(ref.size(), 1u);
+    EXPECT_EQ(ref[0].cycle, 2080);
+    EXPECT_TRUE(of_kind(log, CommandKind::PREA).empty());  // nothing was open
+}
+
+TEST(Ddr2Controller, RefreshClosesOpenRowsFirst) {
+    // Row 0 open (ACT 100). Refresh due 2080: PREA 2080, REF 2080 + tRP = 2084, busy until 2112.
+    // The read of row 0 arriving at 2085 is no longer a hit: ACT 2112, RD 2116, done 2124 (latency 39).
+    Controller c(test::controller_config());
+    std::vector<Command> log;
+    c.set_command_log(&log);
+    c.access(100, 0, false, 64);
+    const AccessResult r = c.access(2085, 64, false, 64);
+    EXPECT_EQ(of_kind(log, CommandKind::PREA).at(0).cycle, 2080);
+    EXPECT_EQ(of_kind(log, CommandKind::REF).at(0).cycle, 2084);
+    EXPECT_EQ(r.outcome, RowOutcome::Miss);
+    EXPECT_EQ(r.latency(), 39);
+    EXPECT_EQ(r.refresh_cycles, 27);
+    expect_parts_sum(r);
+}
+
+TEST(Ddr2Controller, ClosedPageTurnsHitsAndConflictsIntoMisses) {
+    // Closed page: after the first read, PRE at max(RD + 4, ACT + tRAS) = 112. The next read of the same
+    // row (at 200) is a miss: 12 cycles instead of the open-page hit's 8; a read of another row of
+    // the bank is a miss too: 12 instead of the open-page conflict's 16.
+    Controller open(test::controller_config());
+    Controller closed(test::controller_config({{"page_policy", "closed"}}));
+    std::vector<Command> log;
+    closed.set_command_log(&log);
+    open.access(100, 0, false, 64);
+    closed.access(100, 0, false, 64);
+    EXPECT_EQ(of_kind(log, CommandKind::PRE).at(0).cycle, 112);
+    EXPECT_EQ(open.access(200, 64, false, 64).latency(), 8);
+    EXPECT_EQ(closed.access(200, 64, false, 64).latency(), 12);
+    EXPECT_EQ(open.access(300, kRow1, false, 64).latency(), 16);
+    EXPECT_EQ(closed.access(300, kRow1, false, 64).latency(), 12);
+}
+
+TEST(Ddr2Controller, LongAccessStreamsBurstsBackToBack) {
+    // 256 bytes = 4 bursts in one row: ACT 100, RD 104, 108, 112, 116 (every BL/2 = 4 >= tCCD), done
+    // 116 + 8 = 124: tRCD + RL + 4 x BL/2 = 24.
+    Controller c(test::controller_config());
+    const AccessResult r = c.access(100, 0, false, 256);
+    EXPECT_EQ(r.bursts, 4u);
+    EXPECT_EQ(r.latency(), 24);
+    EXPECT_EQ(r.transfer_cycles, 20);
+    expect_parts_sum(r);
+}
+
+TEST(Ddr2Controller, AddressMappingsPlaceBlocksInTheDocumentedBanks) {
+    EXPECT_EQ(decode(0x2000, AddressMapping::RowBankColumn).bank, 1);
+    EXPECT_EQ(decode(0x8000, AddressMapping::RowBankColumn).row, 1);
+    EXPECT_EQ(decode(0x1FF8, AddressMapping::RowBankColumn).column, 1023);
+    EXPECT_EQ(decode(64u << 20, AddressMapping::BankRowColumn).bank, 1);
+    EXPECT_EQ(decode(0x2000, AddressMapping::BankRowColumn).row, 1);
+    EXPECT_EQ(decode(64, AddressMapping::RowColumnBank).bank, 1);
+    EXPECT_EQ(decode(256, AddressMapping::RowColumnBank).bank, 0);
+    EXPECT_EQ(decode(256, AddressMapping::RowColumnBank).column, 8);
+    EXPECT_EQ(decode(0x8000, AddressMapping::RowColumnBank).row, 1);
+}
+
+TEST(Ddr2Controller, RejectsEmptyAndOutOfRangeAccesses) {
+    Controller c(test::controller_config());
+    EXPECT_THROW(c.access(0, 0, false, 0), std::invalid_argument);
+    EXPECT_THROW(c.access(0, Geometry::capacity - 4, false, 8), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Command legality: an independent replay of the command log against every constraint row.
+
+namespace {
+
+struct Checker {
+    const Timing& t;
+    std::vector<std::string> errors;
+    explicit Checker(const Timing& timing) : t(timing) {}
+
+    void fail(const Command& c, const std::string& what) {
+        if (errors.size() < 20)
+            errors.push_back("cycle " + std::to_string(c.cycle) + " " + command_name(c.kind) + " bank " +
+                             std::to_string(c.bank) + ": " + what);
+    }
+    void need(bool ok, const Command& c, const std::string& what) {
+        if (!ok) fail(c, what);
+    }
+
+    void check(std::vector<Command> log, std::int64_t end_cycle) {
+        std::stable_sort(log.begin(), log.end(), [](const Command& a, const Command& b) { return a.cycle < b.cycle; });
+        constexpr std::int64_t never = -1'000'000;
+        struct BankView {
+            bool open = false;
+            int row = -1;
+            std::int64_t act = never, pre = never, rd = never, wr = never;  // rd/wr: last since ACT
+        };
+        BankView bank[4];
+        std::vector<std::int64_t> acts;
+        std::int64_t last_act = never, last_column = never, last_rd = never, last_wr = never, last_ref = never;
+        std::int64_t previous_cycle = never;
+        std::int64_t refreshes = 0;
+        std::vector<std::pair<std::int64_t, std::int64_t>> data;  // [start, end) on the data bus
+        const int bl2 = t.burst_length / 2;
+        const int rtp = t.AL + bl2 - 2 + std::max(t.tRTP, 2);  // JEDEC read to precharge
+        for (const Command& c : log) {
+            need(c.cycle != previous_cycle, c, "two commands in one clock");
+            previous_cycle = c.cycle;
+            auto check_precharge = [&](BankView& b, int index) {
+                const std::string which = " (bank " + std::to_string(index) + ")";
+                need(c.cycle >= b.act + t.tRAS, c, "tRAS" + which);
+                if (b.rd > b.act) need(c.cycle >= b.rd + rtp, c, "tRTP" + which);
+                if (b.wr > b.act) need(c.cycle >= b.wr + t.WL + bl2 + t.tWR, c, "tWR" + which);
+                b.open = false;
+                b.pre = c.cycle;
+            };
+            switch (c.kind) {
+            case CommandKind::ACT: {
+                BankView& b = bank[c.bank];
+                need(!b.open, c, "ACT on an open bank");
+                need(c.cycle >= b.pre + t.tRP, c, "tRP");
+                need(c.cycle >= b.act + t.tRC, c, "tRC");
+                need(c.cycle >= last_act + t.tRRD, c, "tRRD");
+                if (acts.size() >= 4) need(c.cycle >= acts[acts.size() - 4] + t.tFAW, c, "tFAW");
+                need(c.cycle >= last_ref + t.tRFC, c, "tRFC");
+                b.open = true;
+                b.row = c.row;
+                b.act = c.cycle;
+                b.rd = b.wr = never;
+                last_act = c.cycle;
+                acts.push_back(c.cycle);
+                break;
+            }
+            case CommandKind::RD:
+            case CommandKind::WR: {
+                BankView& b = bank[c.bank];
+                need(b.open && b.row == c.row, c, "column command on a closed bank or another row");
+                need(c.cycle + t.AL >= b.act + t.tRCD, c, "tRCD");
+                need(c.cycle >= last_column + t.tCCD, c, "tCCD");
+                if (c.kind == CommandKind::RD) {
+                    need(c.cycle + t.AL >= last_wr + t.WL + bl2 + t.tWTR, c, "tWTR");
+                    data.push_back({c.cycle + t.RL, c.cycle + t.RL + bl2});
+                    b.rd = last_rd = c.cycle;
+                } else {
+                    need(c.cycle >= last_rd + bl2 + 2, c, "read to write turnaround (BL/2 + 2)");
+                    data.push_back({c.cycle + t.WL, c.cycle + t.WL + bl2});
+                    b.wr = last_wr = c.cycle;
+                }
+                last_column = c.cycle;
+                break;
+            }
+            case CommandKind::PRE:
+                need(bank[c.bank].open, c, "PRE of a closed bank");
+                check_precharge(bank[c.bank], c.bank);
+                break;
+            case CommandKind::PREA:
+                for (int i = 0; i < 4; ++i)
+                    if (bank[i].open) check_precharge(bank[i], i);
+                break;
+            case CommandKind::REF: {
+                ++refreshes;
+                for (int i = 0; i < 4; ++i) {
+                    need(!bank[i].open, c, "REF with bank " + std::to_string(i) + " open");
+                    need(c.cycle >= bank[i].pre + t.tRP, c, "tRP before REF");
+                }
+                need(c.cycle >= last_ref + t.tRFC, c, "tRFC between REFs");
+                // REF k is due at k x tREFI and never postponed into the next interval.
+                need(c.cycle >= refreshes * t.tREFI && c.cycle < (refreshes + 1) * t.tREFI, c,
+                     "REF " + std::to_string(refreshes) + " outside its interval");
+                last_ref = c.cycle;
+                break;
+            }
+            }
+        }
+        // All refreshes due before the last command were issued.
+        if (end_cycle / t.tREFI - 1 > refreshes)
+            errors.push_back("only " + std::to_string(refreshes) + " refreshes by cycle " + std::to_string(end_cycle));
+        std::sort(data.begin(), data.end());
+        for (std::size_t i = 1; i < data.size(); ++i)
+            if (data[i].first < data[i - 1].second)
+                errors.push_back("data bursts overlap at cycle " + std::to_string(data[i].first));
+    }
+};
+
+struct TrafficResult {
+    std::vector<Command> log;
+    std::int64_t end = 0;
+    std::uint64_t accesses = 0;
+};
+
+// Seeded mix: sequential streams and random addresses, reads and writes of 1 byte to 1 KiB, arrivals
+// in back-to-back bursts (backlog) and idle gaps (refresh while idle).
+TrafficResult random_traffic(Controller& c, std::uint64_t seed, int count) {
+    std::mt19937_64 rng(seed);
+    TrafficResult out;
+    c.set_command_log(&out.log);
+    std::int64_t cycle = 0;
+    std::uint64_t stream = 0;
+    const std::uint64_t sizes[] = {1, 4, 8, 32, 64, 100, 128, 256, 1024};
+    for (int i = 0; i < count; ++i) {
+        const unsigned gap_kind = rng() % 10;
+        cycle += gap_kind < 6 ? static_cast<std::int64_t>(rng() % 4)
+                 : gap_kind < 9 ? static_cast<std::int64_t>(4 + rng() % 40)
+                                : static_cast<std::int64_t>(100 + rng() % 3000);
+        const std::uint64_t size = sizes[rng() % 9];
+        std::uint64_t address = rng() % 2 ? stream : (rng() % Geometry::capacity) & ~std::uint64_t{7};
+        if (address + size > Geometry::capacity) address = 0;
+        stream = address + size;
+        const bool write = rng() % 2;
+        const AccessResult r = c.access(cycle, address, write, size);
+        EXPECT_EQ(r.queue_cycles + r.refresh_cycles + r.bank_cycles + r.transfer_cycles, r.latency());
+        EXPECT_GE(r.first_command, cycle);
+        EXPECT_GE(r.latency(), (write ? c.timing().WL : c.timing().RL) + c.timing().burst_clocks());
+        out.end = std::max(out.end, r.completion);
+        ++out.accesses;
+    }
+    c.refresh_until(out.end);
+    return out;
+}
+
+void check_random_traffic(const test::Overrides& overrides, std::uint64_t seed) {
+    for (const char* mapping : {"row_bank_column", "bank_row_column", "row_column_bank"})
+        for (const char* policy : {"open", "closed"}) {
+            test::Overrides o = overrides;
+            o.push_back({"address_mapping", mapping});
+            o.push_back({"page_policy", policy});
+            Controller c(test::controller_config(o));
+            const TrafficResult traffic = random_traffic(c, seed, 4000);
+            Checker checker(c.timing());
+            checker.check(traffic.log, traffic.end);
+            std::ostringstream errors;
+            for (const auto& e : checker.errors) errors << "\n  " << e;
+            EXPECT_TRUE(checker.errors.empty()) << mapping << " / " << policy << ":" << errors.str();
+            // The traffic really exercised the state machines (closed page never leaves a row open to
+            // conflict with; with row_column_bank and BL 8 it has no hits either, each burst is a new bank).
+            const std::string where = std::string(mapping) + " / " + policy;
+            EXPECT_GT(c.stats().misses, 100u) << where;
+            if (std::string(policy) == "open") {
+                EXPECT_GT(c.stats().hits, 100u) << where;
+                EXPECT_GT(c.stats().conflicts, 100u) << where;
+            } else {
+                EXPECT_EQ(c.stats().conflicts, 0u) << where;
+            }
+            EXPECT_GT(c.stats().refreshes, 20u) << where;
+        }
+}
+
+}  // namespace
+
+TEST(Ddr2ControllerLegality, RandomTrafficDefaultTiming) { check_random_traffic({}, 1); }
+
+TEST(Ddr2ControllerLegality, RandomTrafficBurst4AdditiveLatency2) {
+    check_random_traffic({{"burst_length", "4"}, {"AL", "2"}}, 2);
+}
+
+TEST(Ddr2ControllerLegality, RandomTrafficFawBindsAndSlowRefresh) {
+    // tFAW longer than 4 x tRRD so the four-activate window limits ACTs; a short tREFI refreshes often.
+    check_random_traffic({{"tFAW", "80ns"}, {"tREFI", "3.9us"}, {"CL", "5"}, {"tWTR", "10ns"}}, 3);
+}
+
+TEST(Ddr2ControllerLegality, CheckerCatchesAViolation) {
+    // The checker itself: an ACT tRCD - 1 before its READ must be reported.
+    const Timing t = Timing::defaults();
+    Checker checker(t);
+    checker.check({{100, CommandKind::ACT, 0, 5, -1}, {100 + t.tRCD - 1, CommandKind::RD, 0, 5, 0}}, 200);
+    ASSERT_EQ(checker.errors.size(), 1u);
+    EXPECT_NE(checker.errors[0].find("tRCD"), std::string::npos);
+}
