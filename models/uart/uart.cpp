@@ -26,14 +26,9 @@ const std::vector<RegisterSpec>& Uart::register_table() {
 }
 
 namespace {
-// Field masks from the same table.
-enum Field : std::uint32_t {
-#define RVP_REG(DEV, NAME, OFFSET, RESET, ACCESS, DOC)
-#define RVP_FIELD(DEV, REG, NAME, LSB, WIDTH, DOC) REG##_##NAME = ((1u << (WIDTH)) - 1) << (LSB),
-#include "uart/uart_regs.def"
-#undef RVP_REG
-#undef RVP_FIELD
-};
+#define RVP_REGS_FILE "uart/uart_regs.def"
+#include "common/register_fields.inc"
+#undef RVP_REGS_FILE
 
 std::string unescape(const std::string& s) {
     std::string out;

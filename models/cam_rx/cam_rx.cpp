@@ -1,0 +1,316 @@
+#include "cam_rx/cam_rx.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "common/input_error.h"
+#include "common/log.h"
+#include "vp/platform/address_map.h"
+
+namespace rvp {
+
+namespace {
+#define RVP_REGS_FILE "cam_rx/cam_rx_regs.def"
+#include "common/register_fields.inc"
+#undef RVP_REGS_FILE
+
+std::string hex(std::uint64_t v) {
+    char b[24];
+    std::snprintf(b, sizeof b, "0x%08llX", static_cast<unsigned long long>(v));
+    return b;
+}
+}  // namespace
+
+const char* outcome_name(CaptureRecord::Outcome outcome) {
+    switch (outcome) {
+    case CaptureRecord::Outcome::Done: return "done";
+    case CaptureRecord::Outcome::Dropped: return "dropped";
+    case CaptureRecord::Outcome::Error: return "error";
+    }
+    return "?";
+}
+
+config::ModelSpec CamRx::config_spec(const std::string& name) {
+    using config::Kind;
+    return {name, "Camera capture DMA: DVP bytes -> bursts -> ring of DDR2 frame buffers",
+            {{"burst", Kind::Size, "64B", "4B", "4KiB", {}, "Bytes per write burst"},
+             {"fifo_depth", Kind::Size, "2KiB", "128B", "1MiB", {},
+              "Line FIFO between the DVP port and the bus (2 KiB = one RAMB36); at least 2 bursts"},
+             {"buffers", Kind::Integer, "4", "1", "8", {}, "Frame buffers in the ring (BUF_ADDR0..)"}}};
+}
+
+const std::vector<RegisterSpec>& CamRx::register_table() {
+#define RVP_REGS_FILE "cam_rx/cam_rx_regs.def"
+    static const std::vector<RegisterSpec> table = {
+#include "common/register_specs.inc"
+    };
+#undef RVP_REGS_FILE
+    return table;
+}
+
+CamRx::CamRx(sc_core::sc_module_name name, const config::Section& cfg)
+    : RegisterDevice(name),
+      memory("memory"),
+      burst_bytes_(static_cast<std::size_t>(cfg.size_bytes("burst"))),
+      fifo_depth_(cfg.size_bytes("fifo_depth")),
+      ring_size_(static_cast<unsigned>(cfg.integer("buffers"))) {
+    if (fifo_depth_ < 2 * burst_bytes_)
+        throw InputError(cfg.origin("fifo_depth").where() + ": " + cfg.model() + ".fifo_depth (" +
+                         std::to_string(fifo_depth_) + " B) must hold at least two bursts of " + cfg.model() +
+                         ".burst (" + std::to_string(burst_bytes_) + " B, " + cfg.origin("burst").where() + ")");
+    for (const RegisterSpec& spec : register_table()) {
+        const std::string reg = spec.name;
+        if (reg == "CTRL")
+            registers.add(spec, {}, [this](std::uint32_t v) { control(v); });
+        else if (reg == "STATUS")
+            registers.add(spec, [this] { return status(); });
+        else if (reg == "IRQ_ACK")
+            registers.add(spec, {}, [this](std::uint32_t v) {
+                sticky_ &= ~(v & (IRQ_ACK_DONE | IRQ_ACK_DROPPED | IRQ_ACK_ERROR));
+                update_irq();
+            });
+        else if (reg == "BUF_COUNT")
+            registers.add(spec, [this] { return ring_size_; });
+        else
+            registers.add(spec);
+    }
+    SC_THREAD(worker);
+}
+
+bool CamRx::inside_ddr2(std::uint64_t address, std::uint64_t length) {
+    const MapRegion& ddr2 = region("ddr2");
+    return address >= ddr2.base && address - ddr2.base < ddr2.size && length <= ddr2.size - (address - ddr2.base);
+}
+
+void CamRx::control(std::uint32_t value) {
+    const std::uint32_t old = registers.value(CTRL);
+    registers.value(CTRL) = value & (CTRL_ENABLE | CTRL_IRQ_EN | CTRL_SINGLE);
+    if (!(old & CTRL_ENABLE) && (value & CTRL_ENABLE)) {
+        next_buffer_ = 0;
+        error_ = false;
+    }
+    update_irq();
+}
+
+std::uint32_t CamRx::status() const {
+    std::uint32_t s = sticky_;
+    if (capturing_ || !queue_.empty()) s |= STATUS_BUSY;
+    return s;
+}
+
+void CamRx::update_irq() {
+    const bool level = (registers.value(CTRL) & CTRL_IRQ_EN) && (sticky_ & (STATUS_DONE | STATUS_DROPPED | STATUS_ERROR));
+    if (level == irq_level_) return;
+    irq_level_ = level;
+    if (irq) irq(level);
+}
+
+void CamRx::frame_start(std::uint64_t index, const sc_core::sc_time& at) {
+    capturing_ = false;
+    const std::uint32_t ctrl = registers.value(CTRL);
+    if (!(ctrl & CTRL_ENABLE) || error_) {
+        ++frames_skipped_;
+        return;
+    }
+    const unsigned buffer = next_buffer_ % ring_size_;
+    CaptureRecord rec;
+    rec.camera_frame = index;
+    rec.buffer = buffer;
+    rec.address = registers.value(BUF_ADDR0 + 4 * buffer);
+    rec.frame_start = at;
+    records_.push_back(rec);
+    capture_seq_ = records_.size() - 1;
+    capturing_ = true;
+    next_buffer_ = (buffer + 1) % ring_size_;
+    if (ctrl & CTRL_SINGLE) registers.value(CTRL) = ctrl & ~CTRL_ENABLE;
+    if (!inside_ddr2(rec.address, 1))
+        fault(OutsideDdr2, rec.address,
+              "BUF_ADDR" + std::to_string(buffer) + " = " + hex(rec.address) + " is outside DDR2 (" +
+                  hex(region("ddr2").base) + " .. " + hex(region("ddr2").base + region("ddr2").size - 1) + ")",
+              capture_seq_);
+}
+
+void CamRx::line(int y, const std::uint8_t* bytes, std::size_t count, const sc_core::sc_time& first_byte,
+                 const sc_core::sc_time& byte_period) {
+    if (!capturing_ || aborted_seq_ == capture_seq_) return;
+    CaptureRecord& rec = records_[capture_seq_];
+    const std::uint32_t stride = registers.value(LINE_STRIDE);
+    if (count > stride) {
+        fault(LineTooLong, rec.address,
+              "line of " + std::to_string(count) + " bytes is longer than LINE_STRIDE (" + std::to_string(stride) + ")",
+              capture_seq_);
+        return;
+    }
+    const std::uint64_t base = rec.address + static_cast<std::uint64_t>(y) * stride;
+    for (std::size_t offset = 0; offset < count; offset += burst_bytes_) {
+        const std::size_t n = std::min(burst_bytes_, count - offset);
+        Burst b;
+        b.frame = capture_seq_;
+        b.address = base + offset;
+        b.data.assign(bytes + offset, bytes + offset + n);
+        b.first_arrival = first_byte + byte_period * static_cast<double>(offset);
+        b.arrival = first_byte + byte_period * static_cast<double>(offset + n);
+        b.byte_period = byte_period;
+        queue_.push_back(std::move(b));
+    }
+    rec.last_dvp_byte = first_byte + byte_period * static_cast<double>(count);
+    horizon_ = std::max(horizon_, rec.last_dvp_byte);
+    kick_.notify(sc_core::SC_ZERO_TIME);
+}
+
+void CamRx::frame_end(std::uint64_t, const sc_core::sc_time& at) {
+    if (!capturing_) return;
+    capturing_ = false;
+    if (aborted_seq_ == capture_seq_) return;
+    Burst marker;
+    marker.frame = capture_seq_;
+    marker.end_of_frame = true;
+    marker.arrival = at;
+    queue_.push_back(std::move(marker));
+    kick_.notify(sc_core::SC_ZERO_TIME);
+}
+
+void CamRx::sync_to(const sc_core::sc_time& t) {
+    if (t > sc_core::sc_time_stamp()) wait(t - sc_core::sc_time_stamp());
+}
+
+std::uint64_t CamRx::fifo_bytes_at(const sc_core::sc_time& t) const {
+    std::uint64_t bytes = 0;
+    for (const Burst& b : queue_) {
+        if (b.end_of_frame || b.frame == aborted_seq_) continue;
+        if (t <= b.first_arrival) break;  // later bursts arrive later still
+        const std::uint64_t in = static_cast<std::uint64_t>((t - b.first_arrival) / b.byte_period);
+        bytes += std::min<std::uint64_t>(in, b.data.size());
+    }
+    return bytes;
+}
+
+void CamRx::fault(ErrorCode code, std::uint64_t address, const std::string& why, std::uint64_t seq) {
+    ++errors_;
+    sticky_ |= STATUS_ERROR;
+    registers.value(ERROR_ADDR) = static_cast<std::uint32_t>(address);
+    registers.value(ERROR_CODE) = code;
+    registers.value(CTRL) &= ~CTRL_ENABLE;
+    error_ = true;
+    records_[seq].outcome = CaptureRecord::Outcome::Error;
+    aborted_seq_ = seq;
+    if (seq == capture_seq_) capturing_ = false;
+    log::error(basename(), "capture fault at " + hex(address) + ": " + why + "; capture stopped (STATUS.ERROR)");
+    update_irq();
+}
+
+void CamRx::drop(const std::string& why) {
+    const std::uint64_t seq = queue_.front().frame;
+    CaptureRecord& rec = records_[seq];
+    rec.outcome = CaptureRecord::Outcome::Dropped;
+    aborted_seq_ = seq;
+    ++frames_dropped_;
+    ++registers.value(DROPPED_COUNT);
+    sticky_ |= STATUS_DROPPED;
+    // The dropped frame's buffer is reused by the next frame, unless that one has begun already.
+    if (seq == records_.size() - 1) next_buffer_ = rec.buffer;
+    log::warning(basename(), "camera frame " + std::to_string(rec.camera_frame) + " dropped: " + why);
+    update_irq();
+}
+
+void CamRx::finish_frame(const sc_core::sc_time&) {
+    const Burst& marker = queue_.front();
+    CaptureRecord& rec = records_[marker.frame];
+    if (rec.outcome != CaptureRecord::Outcome::Done) return;
+    ++frames_done_;
+    ++registers.value(FRAME_COUNT);
+    registers.value(LAST_BUFFER) = rec.buffer;
+    registers.value(FRAME_BYTES) = static_cast<std::uint32_t>(rec.bytes);
+    sticky_ |= STATUS_DONE;
+    update_irq();
+}
+
+void CamRx::worker() {
+    tlm::tlm_generic_payload trans;
+    for (;;) {
+        while (queue_.empty()) wait(kick_);
+        Burst& b = queue_.front();
+        if (b.frame == aborted_seq_) {
+            queue_.pop_front();
+            continue;
+        }
+        if (b.end_of_frame) {
+            // Frame done when its last byte is in and its last write has completed.
+            sync_to(std::max(b.arrival, channel_free_));
+            finish_frame(sc_core::sc_time_stamp());
+            queue_.pop_front();
+            continue;
+        }
+        const std::uint64_t frame = b.frame;
+        const std::uint64_t address = b.address;
+        const sc_core::sc_time issue = std::max({b.arrival, channel_free_, sc_core::sc_time_stamp()});
+        const unsigned length = static_cast<unsigned>(b.data.size());
+        if (!inside_ddr2(address, length)) {
+            sync_to(issue);
+            fault(OutsideDdr2, address, "write of " + std::to_string(length) + " bytes outside DDR2", frame);
+            continue;
+        }
+        trans.set_command(tlm::TLM_WRITE_COMMAND);
+        trans.set_address(address - window_base);
+        trans.set_data_ptr(b.data.data());
+        trans.set_data_length(length);
+        trans.set_streaming_width(length);
+        trans.set_byte_enable_ptr(nullptr);
+        trans.set_dmi_allowed(false);
+        trans.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+        sc_core::sc_time delay = issue - sc_core::sc_time_stamp();
+        memory->b_transport(trans, delay);
+        const sc_core::sc_time done = sc_core::sc_time_stamp() + delay;
+        if (trans.get_response_status() != tlm::TLM_OK_RESPONSE) {
+            sync_to(done);
+            fault(BusError, address, std::string("write answered ") + trans.get_response_string(), frame);
+            continue;
+        }
+        channel_free_ = done;
+        CaptureRecord& rec = records_[frame];
+        rec.write_wait += done - issue;
+        rec.last_write_done = done;
+        rec.bytes += length;
+        ++rec.bursts;
+        ++bursts_;
+        bytes_written_ += length;
+        // Bytes arriving before `done` belong to lines the camera announces by then.
+        if (done > horizon_) sync_to(done);
+        const std::uint64_t held = fifo_bytes_at(done);
+        max_fifo_bytes_ = std::max(max_fifo_bytes_, held);
+        if (held > fifo_depth_ && aborted_seq_ != frame) {
+            sync_to(done);
+            drop("the FIFO would hold " + std::to_string(held) + " bytes (depth " + std::to_string(fifo_depth_) +
+                 ") before the write to " + hex(address) + " completed");
+        }
+        queue_.pop_front();
+    }
+}
+
+nlohmann::ordered_json CamRx::metrics() const {
+    nlohmann::ordered_json frames = nlohmann::ordered_json::array();
+    for (const CaptureRecord& r : records_)
+        frames.push_back({{"camera_frame", r.camera_frame},
+                          {"buffer", r.buffer},
+                          {"address", r.address},
+                          {"outcome", outcome_name(r.outcome)},
+                          {"frame_start_s", r.frame_start.to_seconds()},
+                          {"last_dvp_byte_s", r.last_dvp_byte.to_seconds()},
+                          {"last_write_done_s", r.last_write_done.to_seconds()},
+                          {"write_wait_s", r.write_wait.to_seconds()},
+                          {"bytes", r.bytes},
+                          {"bursts", r.bursts}});
+    return {{"frames_done", frames_done_},
+            {"frames_dropped", frames_dropped_},
+            {"frames_skipped", frames_skipped_},
+            {"errors", errors_},
+            {"bytes_written", bytes_written_},
+            {"bursts", bursts_},
+            {"max_fifo_bytes", max_fifo_bytes_},
+            {"fifo_depth", fifo_depth_},
+            {"burst_bytes", burst_bytes_},
+            {"buffers", ring_size_},
+            {"records", frames}};
+}
+
+}  // namespace rvp

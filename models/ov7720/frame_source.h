@@ -1,0 +1,86 @@
+// Where a camera's pixels come from: the picture its sensor array sees for a frame. The SoC builds
+// the sources and hands them to the cameras, so both cameras can share one render per frame time.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <systemc>
+
+#include "common/image555.h"
+
+namespace rvp {
+namespace world { struct Scene; class Renderer; }
+
+// The OV7720's VGA array; every source delivers pictures of this size.
+inline constexpr int kSensorWidth = 640;
+inline constexpr int kSensorHeight = 480;
+
+class FrameSource {
+public:
+    virtual ~FrameSource() = default;
+    // The picture for frame `index` (the camera's output count) whose VSYNC is at `start`.
+    virtual const Image555& frame(std::uint64_t index, const sc_core::sc_time& start) = 0;
+    virtual std::string describe() const = 0;
+};
+
+// The sensor's colour-bar test pattern: eight vertical bars, white, yellow, cyan, green, magenta,
+// red, blue, black, each 80 pixels wide, at full RGB555 intensity.
+class ColourBarSource : public FrameSource {
+public:
+    ColourBarSource();
+    const Image555& frame(std::uint64_t, const sc_core::sc_time&) override { return bars_; }
+    std::string describe() const override { return "colour_bars"; }
+    static std::uint16_t bar_colour(int x);  // RGB555 colour of column x
+private:
+    Image555 bars_;
+};
+
+// Image files: `pattern` is a path with at most one printf-style integer conversion (%d, %04d):
+// frame k shows file first + (k mod N), N being the number of consecutive files that exist from
+// `first` on, so the sequence loops. A pattern without a conversion is one picture held for every
+// frame. Relative patterns resolve from `base_dir`. All files load at construction: an unreadable
+// file, a missing first file or a size other than 640x480 is an InputError naming the file.
+class FileSource : public FrameSource {
+public:
+    FileSource(const std::string& pattern, const std::string& base_dir, int first);
+    const Image555& frame(std::uint64_t index, const sc_core::sc_time& start) override;
+    std::string describe() const override;
+    std::size_t file_count() const { return images_.size(); }
+private:
+    std::string pattern_;
+    std::vector<Image555> images_;
+};
+
+// The scenario's rendered world, shared by both cameras: Renderer::render_pair at the trajectory
+// time of the frame's VSYNC, rendered once per frame time and handed out per side.
+class WorldRenderer {
+public:
+    WorldRenderer(std::shared_ptr<const world::Scene> scene, std::uint64_t seed);
+    ~WorldRenderer();
+    const Image555& view(bool left, std::uint64_t index, const sc_core::sc_time& start);
+    std::uint64_t renders() const { return renders_; }
+private:
+    std::shared_ptr<const world::Scene> scene_;
+    std::unique_ptr<world::Renderer> renderer_;
+    // The latest pair per frame time, so the second camera of the same frame reuses the first's.
+    std::map<std::uint64_t, std::pair<Image555, Image555>> cache_;
+    std::uint64_t renders_ = 0;
+};
+
+class WorldSource : public FrameSource {
+public:
+    WorldSource(std::shared_ptr<WorldRenderer> renderer, bool left) : renderer_(std::move(renderer)), left_(left) {}
+    const Image555& frame(std::uint64_t index, const sc_core::sc_time& start) override {
+        return renderer_->view(left_, index, start);
+    }
+    std::string describe() const override { return left_ ? "world (left view)" : "world (right view)"; }
+private:
+    std::shared_ptr<WorldRenderer> renderer_;
+    bool left_;
+};
+
+}  // namespace rvp
