@@ -14,3 +14,28 @@ set_source_files_properties(ref/harris_ref.cpp PROPERTIES COMPILE_OPTIONS "$<$<C
 add_executable(bench_reference_harris ref/bench/harris_ref_bench.cpp)
 target_link_libraries(bench_reference_harris PRIVATE rvp_harris_ref CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 target_compile_definitions(bench_reference_harris PRIVATE RVP_SHARED_DATA="${RVP_SHARED_DATA}")
+
+# ---- The Verilog cores (verilog/), Verilated, and the C++ driver around them (rtl_model/) ----
+set(RVP_HARRIS_VERILOG
+  verilog/harris_core.v
+  verilog/harris_stage1.v
+  verilog/harris_stage1_datapath.v
+  verilog/harris_s1_gradient.v
+  verilog/harris_stage2.v
+  verilog/harris_stage2_datapath.v
+  verilog/harris_s2_weighted_sum.v
+  verilog/harris_nms.v
+  verilog/harris_window5.v
+  verilog/harris_line_buffers.v
+  verilog/harris_stream_position.v)
+rvp_verilate(rvp_harris_verilated TOP harris_core SOURCES ${RVP_HARRIS_VERILOG})
+
+# The cycle formula alone (header only, no Verilator): for the TLM model of the core.
+add_library(rvp_harris_cycles INTERFACE)
+target_include_directories(rvp_harris_cycles INTERFACE ${CMAKE_SOURCE_DIR}/rtl)
+
+add_library(rvp_harris_rtl STATIC rtl_model/harris_rtl.cpp rtl_model/harris_rtl_frame.cpp)
+target_link_libraries(rvp_harris_rtl PUBLIC rvp_harris_ref rvp_harris_cycles PRIVATE rvp_harris_verilated)
+
+add_executable(bench_harris_rtl rtl_model/bench_harris_rtl.cpp)
+target_link_libraries(bench_harris_rtl PRIVATE rvp_harris_rtl CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -8,3 +8,6 @@ rvp_add_gtest(test_harris
   SOURCES test_harris_stages.cpp test_harris_nms.cpp test_harris_keys.cpp test_harris_float.cpp
           test_harris_opencv.cpp
   LIBS rvp_harris_ref rvp_harris_testdata)
+
+# The Verilated core against the reference (rtl/harris/verilog, rtl/harris/rtl_model).
+rvp_add_gtest(test_harris_rtl SOURCES test_harris_rtl.cpp LIBS rvp_harris_rtl rvp_harris_testdata rvp_world)
