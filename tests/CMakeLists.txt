@@ -1,5 +1,16 @@
+# rvp_cli_test(name exit_code match ARGS...): runs `robot-vp ARGS...` and checks its exit code and
+# that its output matches the regular expression `match` (tests/scenarios/expect_run.cmake).
+function(rvp_cli_test name exit_code match)
+  string(REPLACE ";" "\\;" match_escaped "${match}")
+  set(cmd $<TARGET_FILE:robot-vp> ${ARGN})
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd}" -DEXIT=${exit_code} "-DMATCH=${match_escaped}"
+                   -P ${CMAKE_SOURCE_DIR}/tests/scenarios/expect_run.cmake)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+endfunction()
+
 # One folder per area; each test file tests one model.
-foreach(area config models cpu fpu gdb harris stereo ekf world platform scenarios replay)
+foreach(area config models cpu fpu gdb harris stereo stereo_fw ekf world platform scenarios replay ddr2 camera encoders)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -37,7 +37,13 @@ add_library(rvp_drivers OBJECT
   ${firmware_root}/drivers/uart.c
   ${firmware_root}/drivers/timer.c
   ${firmware_root}/drivers/plic.c
-  ${firmware_root}/drivers/simctl.c)
+  ${firmware_root}/drivers/simctl.c
+  ${firmware_root}/drivers/sccb.c
+  ${firmware_root}/drivers/ov7720.c
+  ${firmware_root}/drivers/cam_rx.c
+  ${firmware_root}/drivers/harris.c
+  ${firmware_root}/drivers/encoders.c
+  ${firmware_root}/drivers/odometry.c)
 
 # rvp_add_program(name [OPT flag] [SOURCES ...]): firmware/<name>/main.c (+ SOURCES) -> <name>.elf
 function(rvp_add_program name)
@@ -66,6 +72,8 @@ rvp_add_program(gdb_demo OPT -Og)   # gdb steps lines and prints locals
 rvp_add_program(bench SOURCES ${firmware_root}/bench/kernels.c)
 set(RVP_BENCH_SCALE 1 CACHE STRING "Work multiplier of the bench firmware")
 target_compile_definitions(bench PRIVATE BENCH_SCALE=${RVP_BENCH_SCALE}u)
+rvp_add_program(camera_demo)
+rvp_add_program(corner_budget)
 
 get_property(programs GLOBAL PROPERTY RVP_PROGRAMS)
 if(DEFINED RVP_EXPECTED_PROGRAMS AND NOT programs STREQUAL RVP_EXPECTED_PROGRAMS)

@@ -13,15 +13,6 @@ config::ModelSpec Memory::bram_spec() {
               "Bytes of BRAM mapped at the BRAM base (the XC5VLX50 has 48 x 36 Kb = 216 KiB)"}}};
 }
 
-config::ModelSpec Memory::ddr2_spec() {
-    using config::Kind;
-    return {"ddr2", "DDR2 SODIMM (MT4HTF3264HY-53E, 256 MB) behind the memory controller",
-            {{"model", Kind::Choice, "functional", "", "", {"functional"},
-              "functional: fixed latency per access (fast firmware runs)"},
-             {"latency", Kind::Time, "60ns", "0s", "10us", {},
-              "Functional model: latency of every access (about tRCD + CL + burst at DDR2-533)"}}};
-}
-
 void Memory::Free::operator()(std::uint8_t* p) const { std::free(p); }
 
 Memory::Memory(sc_core::sc_module_name name, std::uint64_t size, sc_core::sc_time read_latency,

@@ -1,7 +1,6 @@
 // A RAM target: byte-addressed storage with a fixed access latency, granting DMI for reads and
-// writes. Used for the on-chip BRAM and for the DDR2 region's functional model (`ddr2.model:
-// functional`). Storage is allocated zero-filled and lazily by the OS, so a 256 MB DDR2 costs only
-// the pages the run touches.
+// writes. Used for the on-chip BRAM and as a plain memory in tests (the DDR2 has its own model,
+// models/ddr2). Storage is allocated zero-filled and lazily by the OS: only touched pages cost.
 #pragma once
 
 #include <cstdint>
@@ -21,7 +20,6 @@ public:
     tlm_utils::simple_target_socket<Memory> socket;
 
     static config::ModelSpec bram_spec();  // model "bram"
-    static config::ModelSpec ddr2_spec();  // model "ddr2" (functional model keys)
 
     Memory(sc_core::sc_module_name name, std::uint64_t size, sc_core::sc_time read_latency,
            sc_core::sc_time write_latency);

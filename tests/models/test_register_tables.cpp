@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "clint/clint.h"
+#include "harris/harris_core.h"
 #include "plic/plic.h"
 #include "simctl/simctl.h"
 #include "uart/uart.h"
@@ -53,3 +54,4 @@ TEST(RegisterTables, UartReadmeMatches) { expect_matches("uart", Uart::register_
 TEST(RegisterTables, ClintReadmeMatches) { expect_matches("clint", Clint::register_table()); }
 TEST(RegisterTables, PlicReadmeMatches) { expect_matches("plic", Plic::register_table()); }
 TEST(RegisterTables, SimctlReadmeMatches) { expect_matches("simctl", SimCtl::register_table()); }
+TEST(RegisterTables, HarrisReadmeMatches) { expect_matches("harris", HarrisCore::register_table()); }

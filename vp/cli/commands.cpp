@@ -17,7 +17,6 @@
 #include "common/run_control.h"
 #include "ekf/ref/ekf_keys.h"
 #include "gdb/gdb_server.h"
-#include "harris/ref/harris_keys.h"
 #include "stereo/ref/stereo_keys.h"
 #include "vp/platform/soc.h"
 #include "vp/scenario/scenario.h"
@@ -41,7 +40,6 @@ namespace {
 config::Registry platform_registry() {
     config::Registry registry;
     Soc::declare(registry);
-    registry.add(harris::harris_config_spec());
     registry.add(stereo::stereo_config_spec());
     registry.add(ekf::ekf_config_spec());
     return registry;
@@ -114,7 +112,7 @@ int run(const RunOptions& options) {
     RunControl control;
     std::unique_ptr<Soc> soc;
     try {
-        soc = std::make_unique<Soc>("soc", settings, control);
+        soc = std::make_unique<Soc>("soc", settings, control, scenario.scene, scenario.seed);
         soc->load_firmware(scenario.firmware_path);
     } catch (const InputError& e) {
         print_error(e.what());
@@ -164,6 +162,8 @@ int run(const RunOptions& options) {
     const double simulated = control.end_time().to_seconds();
 
     nlohmann::ordered_json metrics = soc->metrics();
+    const CornerLatencyReport corner_latency = soc->corner_latency();
+    if (!soc->harris.runs().empty()) metrics["corner_latency"] = corner_latency.to_json();
     metrics["run"] = {{"stop", stop_kind_name(control.kind())},
                       {"exit_code", control.kind() == StopKind::FirmwareExit
                                         ? nlohmann::ordered_json(control.exit_code())
@@ -193,7 +193,8 @@ int run(const RunOptions& options) {
     // scenario and seed alone.
     report["host"] = {{"wall_time_s", wall},
                       {"speed_ratio", wall > 0 ? simulated / wall : 0.0},
-                      {"mips", wall > 0 ? static_cast<double>(instructions) / wall / 1e6 : 0.0}};
+                      {"mips", wall > 0 ? static_cast<double>(instructions) / wall / 1e6 : 0.0},
+                      {"harris", soc->harris.host_metrics()}};
 
     const fs::path out = options.out_dir.empty() ? fs::path("out") / scenario.name : fs::path(options.out_dir);
     std::error_code ec;
@@ -206,6 +207,7 @@ int run(const RunOptions& options) {
     file << report.dump(2) << "\n";
 
     std::fflush(stdout);
+    if (!options.quiet && !corner_latency.frames.empty()) std::printf("%s", corner_latency.table().c_str());
     if (!options.quiet)
         for (const auto& e : expectations)
             std::printf("  %s  %s (value: %s)\n", e["verdict"] == "pass" ? "PASS" : "FAIL",

@@ -9,6 +9,7 @@
 #include <systemc>
 
 #include "vp/cli/commands.h"
+#include "vp/cli/ddr2_trace.h"
 
 namespace {
 
@@ -71,6 +72,9 @@ int sc_main(int argc, char* argv[]) {
     auto* list_cmd = app.add_subcommand("list", "List every configurable key (type, unit, default, range, doc)");
     list_cmd->add_option("model", list_model, "Only this model's keys");
 
+    rvp::cli::Ddr2TraceOptions ddr2_trace;
+    auto* ddr2_trace_cmd = rvp::cli::add_ddr2_trace_command(app, ddr2_trace);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -86,5 +90,6 @@ int sc_main(int argc, char* argv[]) {
     if (*replay_cmd) return rvp::cli::replay(replay);
     if (*check_cmd) return rvp::cli::check(check_files);
     if (*list_cmd) return rvp::cli::list(list_model);
+    if (*ddr2_trace_cmd) return rvp::cli::ddr2_trace(ddr2_trace);
     return 2;
 }

@@ -1,38 +1,111 @@
 #include "vp/platform/soc.h"
 
 #include <cstring>
+#include <filesystem>
 
+#include "common/input_error.h"
 #include "cpu/elf_loader.h"
 #include "vp/platform/address_map.h"
+#include "harris/ref/harris_keys.h"
+#include "vp/world/scene.h"
 
 namespace rvp {
-
-namespace {
-sc_core::sc_time ps(std::int64_t v) { return sc_core::sc_time::from_value(static_cast<sc_dt::uint64>(v)); }
-}  // namespace
 
 void Soc::declare(config::Registry& registry) {
     registry.add(Cpu::config_spec());
     registry.add(Memory::bram_spec());
-    registry.add(Memory::ddr2_spec());
+    registry.add(Ddr2::config_spec());
     registry.add(Clint::config_spec());
     registry.add(Plic::config_spec());
     registry.add(Uart::config_spec());
     registry.add(SimCtl::config_spec());
+    registry.add(Sccb::config_spec());
+    registry.add(Ov7720::config_spec("cam_left"));
+    registry.add(Ov7720::config_spec("cam_right"));
+    registry.add(CamRx::config_spec("cam_rx_left"));
+    registry.add(CamRx::config_spec("cam_rx_right"));
+    registry.add(harris::harris_config_spec());
+    registry.add(Encoders::config_spec());
 }
 
-Soc::Soc(sc_core::sc_module_name name, const config::Settings& settings, RunControl& run)
+void Soc::LeftDvp::frame_start(std::uint64_t index, const sc_core::sc_time& at) {
+    encoders_.frame_start(at);
+    rx_.frame_start(index, at);
+}
+void Soc::LeftDvp::line(int y, const std::uint8_t* bytes, std::size_t count, const sc_core::sc_time& first_byte,
+                        const sc_core::sc_time& byte_period) {
+    rx_.line(y, bytes, count, first_byte, byte_period);
+}
+void Soc::LeftDvp::frame_end(std::uint64_t index, const sc_core::sc_time& at) { rx_.frame_end(index, at); }
+
+std::shared_ptr<FrameSource> Soc::camera_source(const config::Section& cfg, bool left,
+                                                const std::shared_ptr<const world::Scene>& scene,
+                                                std::uint64_t seed) {
+    const std::string& kind = cfg.string("source");
+    if (kind == "files") {
+        // Relative image paths resolve from the scenario file that set them.
+        const config::Origin& origin = cfg.origin("images");
+        std::string base;
+        if (origin.file != "--set" && origin.file != "default")
+            base = std::filesystem::path(origin.file).parent_path().string();
+        try {
+            return std::make_shared<FileSource>(cfg.string("images"), base,
+                                                static_cast<int>(cfg.integer("first_image")));
+        } catch (const InputError& e) {
+            throw InputError(origin.where() + ": " + cfg.model() + ".images: " + e.what());
+        }
+    }
+    if (kind == "world") {
+        if (!scene)
+            throw InputError(cfg.origin("source").where() + ": " + cfg.model() +
+                             ".source is 'world' but the scenario has no world:, trajectory: and stereo: sections");
+        for (const auto* camera : {&scene->rig.left, &scene->rig.right})
+            if (camera->width != kSensorWidth || camera->height != kSensorHeight)
+                throw InputError(cfg.origin("source").where() + ": " + cfg.model() +
+                                 ".source is 'world' but the stereo rig's images are " +
+                                 std::to_string(camera->width) + "x" + std::to_string(camera->height) +
+                                 "; the OV7720 delivers 640x480");
+        if (!world_renderer_) world_renderer_ = std::make_shared<WorldRenderer>(scene, seed);
+        return std::make_shared<WorldSource>(world_renderer_, left);
+    }
+    return nullptr;  // colour_bars: the camera's own pattern
+}
+
+Soc::Soc(sc_core::sc_module_name name, const config::Settings& settings, RunControl& run,
+         std::shared_ptr<const world::Scene> scene, std::uint64_t seed)
     : sc_module(name),
       bus("bus"),
       bram("bram", settings.section("bram").size_bytes("size"), sc_core::SC_ZERO_TIME, sc_core::SC_ZERO_TIME),
-      ddr2("ddr2", region("ddr2").size, ps(settings.section("ddr2").time_ps("latency")),
-           ps(settings.section("ddr2").time_ps("latency"))),
+      ddr2("ddr2", settings.section("ddr2")),
       clint("clint", settings.section("clint")),
       plic("plic"),
       uart("uart", settings.section("uart")),
       simctl("simctl", settings.section("simctl"), run),
-      cpu("cpu", settings.section("cpu"), run) {
+      cpu("cpu", settings.section("cpu"), run),
+      sccb("sccb", settings.section("sccb")),
+      cam_left("cam_left", settings.section("cam_left"), camera_source(settings.section("cam_left"), true, scene, seed)),
+      cam_right("cam_right", settings.section("cam_right"),
+                camera_source(settings.section("cam_right"), false, scene, seed)),
+      cam_rx_left("cam_rx_left", settings.section("cam_rx_left")),
+      cam_rx_right("cam_rx_right", settings.section("cam_rx_right")),
+      harris("harris", settings.section("harris"), run, region("ddr2").base, region("ddr2").size,
+             region("ddr2").base),
+      encoders("encoders", settings.section("encoders"),
+               scene ? std::shared_ptr<const world::Trajectory>(scene, &scene->trajectory) : nullptr, seed) {
     cpu.bus.bind(bus.initiators);
+    // The DMA masters bind straight to DDR2 controller ports, in priority order (binding i uses port
+    // min(i, ddr2.ports - 1); with fixed_priority port 0 wins): the cameras first, since a late
+    // capture write loses a frame, the CPU (through the router, bound below) last. They send
+    // offsets into DDR2, as the router does.
+    cam_rx_left.memory.bind(ddr2.socket);
+    cam_rx_right.memory.bind(ddr2.socket);
+    harris.dma.bind(ddr2.socket);
+    cam_rx_left.window_base = region("ddr2").base;
+    cam_rx_right.window_base = region("ddr2").base;
+    cam_left.sink = &left_dvp_;
+    cam_right.sink = &cam_rx_right;
+    sccb.attach(0, cam_left);
+    sccb.attach(1, cam_right);
 
     // Targets bind in address-map order; region i of the table is target socket i.
     unsigned index = 0;
@@ -47,6 +120,11 @@ Soc::Soc(sc_core::sc_module_name name, const config::Settings& settings, RunCont
         else if (n == "plic") bus.targets.bind(plic.socket);
         else if (n == "uart") bus.targets.bind(uart.socket);
         else if (n == "simctl") bus.targets.bind(simctl.socket);
+        else if (n == "sccb") bus.targets.bind(sccb.socket);
+        else if (n == "cam_rx_left") bus.targets.bind(cam_rx_left.socket);
+        else if (n == "cam_rx_right") bus.targets.bind(cam_rx_right.socket);
+        else if (n == "harris") bus.targets.bind(harris.socket);
+        else if (n == "encoders") bus.targets.bind(encoders.socket);
         else throw std::logic_error("address map region '" + n + "' has no model in the SoC");
         bus.map(n, r.base, size, index++);
     }
@@ -55,6 +133,11 @@ Soc::Soc(sc_core::sc_module_name name, const config::Settings& settings, RunCont
     clint.software_irq = [this](bool level) { cpu.set_irq(3, level); };
     plic.external_irq = [this](bool level) { cpu.set_irq(11, level); };
     uart.irq = [this](bool level) { plic.set_source(region("uart").irq, level); };
+    sccb.irq = [this](bool level) { plic.set_source(region("sccb").irq, level); };
+    cam_rx_left.irq = [this](bool level) { plic.set_source(region("cam_rx_left").irq, level); };
+    cam_rx_right.irq = [this](bool level) { plic.set_source(region("cam_rx_right").irq, level); };
+    harris.irq = [this](bool level) { plic.set_source(region("harris").irq, level); };
+    encoders.irq = [this](bool level) { plic.set_source(region("encoders").irq, level); };
 }
 
 namespace {
@@ -64,8 +147,8 @@ namespace {
 struct LoadPort : tlm::tlm_fw_transport_if<> {
     const Router& bus;
     Memory& bram;
-    Memory& ddr2;
-    LoadPort(const Router& r, Memory& b, Memory& d) : bus(r), bram(b), ddr2(d) {}
+    Ddr2& ddr2;
+    LoadPort(const Router& r, Memory& b, Ddr2& d) : bus(r), bram(b), ddr2(d) {}
     void b_transport(tlm::tlm_generic_payload& t, sc_core::sc_time&) override {
         t.set_response_status(tlm::TLM_COMMAND_ERROR_RESPONSE);
     }
@@ -75,9 +158,9 @@ struct LoadPort : tlm::tlm_fw_transport_if<> {
     bool get_direct_mem_ptr(tlm::tlm_generic_payload&, tlm::tlm_dmi&) override { return false; }
     unsigned transport_dbg(tlm::tlm_generic_payload& t) override {
         const Router::Region* r = bus.decode(t.get_address(), t.get_data_length());
-        Memory* memory = !r ? nullptr : r->name == "bram" ? &bram : r->name == "ddr2" ? &ddr2 : nullptr;
+        std::uint8_t* memory = !r ? nullptr : r->name == "bram" ? bram.data() : r->name == "ddr2" ? ddr2.data() : nullptr;
         if (!memory || !t.is_write()) return 0;
-        std::memcpy(memory->data() + (t.get_address() - r->base), t.get_data_ptr(), t.get_data_length());
+        std::memcpy(memory + (t.get_address() - r->base), t.get_data_ptr(), t.get_data_length());
         return t.get_data_length();
     }
 };
@@ -90,10 +173,30 @@ void Soc::load_firmware(const std::string& path) {
     cpu.reset(image.entry);
 }
 
+CornerLatencyReport Soc::corner_latency() const {
+    std::vector<CapturedFrame> captures;
+    for (const CamRx* rx : {&cam_rx_left, &cam_rx_right})
+        for (const CaptureRecord& r : rx->records()) {
+            CapturedFrame f;
+            f.camera = rx == &cam_rx_left ? "cam_left" : "cam_right";
+            f.index = r.camera_frame;
+            f.buffer = static_cast<std::uint32_t>(r.address);
+            f.vsync = r.frame_start;
+            f.last_byte = r.last_dvp_byte;
+            f.written = r.last_write_done;
+            f.dropped = r.outcome != CaptureRecord::Outcome::Done;
+            captures.push_back(f);
+        }
+    return build_corner_latency(captures, harris.runs());
+}
+
 nlohmann::ordered_json Soc::metrics() const {
     return {{"cpu", cpu.metrics()},     {"bus", bus.metrics()},     {"bram", bram.metrics()},
             {"ddr2", ddr2.metrics()},   {"clint", clint.metrics()}, {"plic", plic.metrics()},
-            {"uart", uart.metrics()},   {"simctl", simctl.metrics()}};
+            {"uart", uart.metrics()},   {"simctl", simctl.metrics()}, {"sccb", sccb.metrics()},
+            {"cam_left", cam_left.metrics()}, {"cam_right", cam_right.metrics()},
+            {"cam_rx_left", cam_rx_left.metrics()}, {"cam_rx_right", cam_rx_right.metrics()},
+            {"harris", harris.metrics()}, {"encoders", encoders.metrics()}};
 }
 
 }  // namespace rvp

@@ -3,20 +3,31 @@
 // scenario keys (soc.cpu <-> `cpu:`).
 #pragma once
 
+#include <cstdint>
+#include <memory>
 #include <string>
 
 #include <nlohmann/json.hpp>
 #include <systemc>
 
 #include "bus/router.h"
+#include "cam_rx/cam_rx.h"
 #include "clint/clint.h"
 #include "common/run_control.h"
 #include "cpu/cpu.h"
+#include "ddr2/ddr2.h"
+#include "encoders/encoders.h"
+#include "harris/harris_core.h"
 #include "memory/memory.h"
+#include "ov7720/ov7720.h"
 #include "plic/plic.h"
+#include "sccb/sccb.h"
 #include "simctl/simctl.h"
 #include "uart/uart.h"
 #include "vp/config/config.h"
+#include "vp/platform/corner_latency.h"
+
+namespace rvp::world { struct Scene; }
 
 namespace rvp {
 
@@ -25,22 +36,61 @@ public:
     // Every model's key declarations, in the order `robot-vp list` shows them.
     static void declare(config::Registry& registry);
 
-    Soc(sc_core::sc_module_name name, const config::Settings& settings, RunControl& run);
+    // `scene` (the scenario's world, trajectory and rig) is needed only by cameras with
+    // `source: world`; `seed` seeds their renderer's noise.
+    Soc(sc_core::sc_module_name name, const config::Settings& settings, RunControl& run,
+        std::shared_ptr<const world::Scene> scene = nullptr, std::uint64_t seed = 1);
 
     // Loads an ELF into memory through the bus and points the CPU at its entry.
     // Throws InputError for a bad file or a segment outside mapped memory.
     void load_firmware(const std::string& path);
 
     nlohmann::ordered_json metrics() const;
+    // Per camera frame, VSYNC to corners in the firmware, from the capture and Harris run records.
+    CornerLatencyReport corner_latency() const;
 
     Router bus;
     Memory bram;
-    Memory ddr2;
+    Ddr2 ddr2;
     Clint clint;
     Plic plic;
     Uart uart;
     SimCtl simctl;
     Cpu cpu;
+    Sccb sccb;
+
+private:
+    // Shared by both cameras when they show the rendered world (one render per frame time);
+    // declared before them so it exists when they are built.
+    std::shared_ptr<WorldRenderer> world_renderer_;
+
+public:
+    Ov7720 cam_left;
+    Ov7720 cam_right;
+    CamRx cam_rx_left;
+    CamRx cam_rx_right;
+    HarrisCore harris;
+    Encoders encoders;
+
+private:
+    // cam_left's DVP port: the capture DMA, and the encoders' latch on the frame's VSYNC (so the
+    // odometry of a stereo frame is taken when its exposure starts).
+    class LeftDvp : public DvpSink {
+    public:
+        LeftDvp(CamRx& rx, Encoders& enc) : rx_(rx), encoders_(enc) {}
+        void frame_start(std::uint64_t index, const sc_core::sc_time& at) override;
+        void line(int y, const std::uint8_t* bytes, std::size_t count, const sc_core::sc_time& first_byte,
+                  const sc_core::sc_time& byte_period) override;
+        void frame_end(std::uint64_t index, const sc_core::sc_time& at) override;
+    private:
+        CamRx& rx_;
+        Encoders& encoders_;
+    };
+    LeftDvp left_dvp_{cam_rx_left, encoders};
+
+    std::shared_ptr<FrameSource> camera_source(const config::Section& cfg, bool left,
+                                               const std::shared_ptr<const world::Scene>& scene,
+                                               std::uint64_t seed);
 };
 
 }  // namespace rvp

@@ -254,17 +254,21 @@ Scenario load_scenario(const std::string& path, config::Settings& settings,
 }
 
 bool evaluate(const Expectation& e, const nlohmann::ordered_json& metrics, nlohmann::ordered_json& value) {
-    // Walk "a.b.c" through nested objects.
+    // Walk "a.b.c" through nested objects; a number indexes a list ("harris.run_records.0.cycles").
     const nlohmann::ordered_json* node = &metrics;
     std::size_t start = 0;
     while (node && start <= e.metric.size()) {
         const std::size_t dot = e.metric.find('.', start);
         const std::string part = e.metric.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-        if (!node->is_object() || !node->contains(part)) {
+        if (node->is_array() && !part.empty() && part.size() < 10 && part.find_first_not_of("0123456789") == std::string::npos) {
+            const std::size_t index = std::stoul(part);
+            node = index < node->size() ? &(*node)[index] : nullptr;
+        } else if (node->is_object() && node->contains(part)) {
+            node = &(*node)[part];
+        } else {
             node = nullptr;
-            break;
         }
-        node = &(*node)[part];
+        if (!node) break;
         if (dot == std::string::npos) break;
         start = dot + 1;
     }

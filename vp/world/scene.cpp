@@ -1,28 +1,46 @@
 #include "vp/world/scene.h"
 
+#include <filesystem>
+
 #include "vp/config/config.h"
 
 namespace rvp::world {
 
+namespace {
+YAML::Node load_yaml(const std::string& path, const config::Origin& from) {
+    try {
+        return YAML::LoadFile(path);
+    } catch (const YAML::BadFile&) {
+        throw config::Error(from, "cannot open '" + path + "'");
+    } catch (const YAML::ParserException& e) {
+        throw config::Error(config::Origin{path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
+    }
+}
+}  // namespace
+
 Scene load_scene(const YAML::Node& root, const std::string& file) {
     if (!root.IsMap()) throw config::Error(config::Origin{file, 0, 0}, "a scenario must be a YAML mapping");
     Scene scene;
-    scene.world = std::make_shared<const World>(parse_world(root["world"], file));
+    const YAML::Node world = root["world"];
+    if (world && world.IsScalar()) {
+        // `world: FILE` shares one world between scenarios: FILE (relative to this one) holds a
+        // top-level `world:` mapping, and its own relative paths resolve from where it lives.
+        const config::Origin at{file, world.Mark().line + 1, world.Mark().column + 1};
+        const std::filesystem::path path = std::filesystem::path(file).parent_path() / world.as<std::string>();
+        const YAML::Node included = load_yaml(path.string(), at);
+        if (!included.IsMap() || !included["world"] || !included["world"].IsMap())
+            throw config::Error(at, "'" + path.string() + "' has no top-level 'world:' mapping");
+        scene.world = std::make_shared<const World>(parse_world(included["world"], path.string()));
+    } else {
+        scene.world = std::make_shared<const World>(parse_world(world, file));
+    }
     scene.trajectory = parse_trajectory(root["trajectory"], file);
     scene.rig = parse_stereo(root["stereo"], file);
     return scene;
 }
 
 Scene load_scene_file(const std::string& path) {
-    YAML::Node root;
-    try {
-        root = YAML::LoadFile(path);
-    } catch (const YAML::BadFile&) {
-        throw config::Error(config::Origin{path, 0, 0}, "cannot open the scenario file");
-    } catch (const YAML::ParserException& e) {
-        throw config::Error(config::Origin{path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
-    }
-    return load_scene(root, path);
+    return load_scene(load_yaml(path, config::Origin{path, 0, 0}), path);
 }
 
 }  // namespace rvp::world

@@ -29,6 +29,18 @@ rvp::config::ModelSpec harris_config_spec() {
     nms_window.doc = "non-maximum suppression in pixels: at most one corner in any "
                      "nms_window x nms_window area";
     spec.keys.push_back(nms_window);
+
+    // How the SoC's core is simulated and clocked (robot-vp run; replay uses only the two above).
+    spec.keys.push_back({"model", Kind::Choice, "rtl", "", "", {"rtl", "tlm"},
+                         "rtl: the Verilated Verilog core; tlm: the reference model with the RTL's cycle formula"});
+    spec.keys.push_back({"stage1_clock", Kind::Frequency, "200MHz", "1MHz", "1GHz", {},
+                         "clock of the stage-1 pipeline (thesis f_max: 429 MHz)"});
+    spec.keys.push_back({"stage2_clock", Kind::Frequency, "200MHz", "1MHz", "1GHz", {},
+                         "clock of the stage-2 pipeline, threshold and NMS (thesis f_max: 365 MHz)"});
+    spec.keys.push_back({"store", Kind::Choice, "ddr2", "", "", {"ddr2", "onchip"},
+                         "intermediate Gxx/Gyy/Gxy store: ddr2 (stage 1 writes it, then stage 2 reads it "
+                         "back, as the thesis ran them) or onchip (stage 2 fed straight from stage 1; "
+                         "needs equal stage clocks)"});
     return spec;
 }
 

@@ -1,0 +1,471 @@
+#include "harris/harris_core.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+
+#include <fmt/core.h>
+
+#include "common/log.h"
+#include "ddr2/ddr2_access_info.h"
+
+namespace rvp {
+
+namespace {
+#define RVP_REGS_FILE "harris/harris_regs.def"
+#include "common/register_fields.inc"
+#undef RVP_REGS_FILE
+
+// One DMA burst: BL8 on the 64-bit DDR2 rank.
+constexpr unsigned kBurstBytes = 64;
+// Read-ahead FIFO between the read DMA and the pipeline: one RAMB36 (4 KiB of data).
+constexpr std::size_t kReadFifoBytes = 4096;
+// Clocks per batch: SystemC time advances once per batch, and write bursts are issued at batch ends.
+// 512 clocks is 1.6 % of a 640-pixel line's worth of error on when a write goes out, at most.
+constexpr std::uint64_t kBatchCycles = 512;
+
+sc_core::sc_time period_of(double hz) { return sc_core::sc_time(1.0 / hz, sc_core::SC_SEC); }
+}  // namespace
+
+const char* ddr2_wait_reason_name(Ddr2WaitReason reason) {
+    switch (reason) {
+    case Ddr2WaitReason::Arbitration: return "arbitration";
+    case Ddr2WaitReason::Refresh: return "refresh";
+    case Ddr2WaitReason::RowMiss: return "row_miss";
+    case Ddr2WaitReason::Access: return "access";
+    }
+    return "?";
+}
+
+nlohmann::ordered_json HarrisRun::to_json() const {
+    auto s = [](const sc_core::sc_time& t) { return t.to_seconds(); };
+    nlohmann::ordered_json waits;
+    for (std::size_t i = 0; i < kDdr2WaitReasons; ++i)
+        waits[ddr2_wait_reason_name(static_cast<Ddr2WaitReason>(i))] = s(ddr2_wait[i]);
+    return {{"frame_addr", fmt::format("0x{:08x}", frame_addr)},
+            {"width", width},
+            {"height", height},
+            {"start_s", s(start)},
+            {"done_s", s(done)},
+            {"cycles", cycles},
+            {"stall_cycles", stall_cycles},
+            {"pixels_per_clock", cycles ? static_cast<double>(pixels) / static_cast<double>(cycles) : 0.0},
+            {"corners", corners},
+            {"stage1_s", s(stage1)},
+            {"intermediate_store_s", s(intermediate_store)},
+            {"stage2_s", s(stage2)},
+            {"nms_s", s(nms)},
+            {"result_write_s", s(result_write)},
+            {"ddr2_wait_s", waits},
+            {"interrupt_to_firmware_s", acknowledged_yet ? nlohmann::ordered_json(s(interrupt_to_firmware()))
+                                                          : nlohmann::ordered_json(nullptr)}};
+}
+
+const std::vector<RegisterSpec>& HarrisCore::register_table() {
+#define RVP_REGS_FILE "harris/harris_regs.def"
+    static const std::vector<RegisterSpec> table = {
+#include "common/register_specs.inc"
+    };
+#undef RVP_REGS_FILE
+    return table;
+}
+
+HarrisCore::HarrisCore(sc_core::sc_module_name name, const config::Section& cfg, RunControl& run,
+                       std::uint64_t ddr2_base, std::uint64_t ddr2_size, std::uint64_t dma_base)
+    : RegisterDevice(name),
+      dma("dma"),
+      run_(run),
+      engine_kind_(cfg.string("model")),
+      store_onchip_(cfg.string("store") == "onchip"),
+      stage1_period_(period_of(cfg.frequency_hz("stage1_clock"))),
+      stage2_period_(period_of(cfg.frequency_hz("stage2_clock"))),
+      ddr2_base_(ddr2_base),
+      ddr2_size_(ddr2_size),
+      dma_base_(dma_base) {
+    if (store_onchip_ && cfg.frequency_hz("stage1_clock") != cfg.frequency_hz("stage2_clock"))
+        throw config::Error(cfg.origin("store"),
+                            fmt::format("harris.store = onchip feeds stage 2 straight from stage 1, so both run on "
+                                        "one clock: harris.stage1_clock ({} MHz) must equal harris.stage2_clock "
+                                        "({} MHz), or use harris.store = ddr2",
+                                        cfg.frequency_hz("stage1_clock") / 1e6,
+                                        cfg.frequency_hz("stage2_clock") / 1e6));
+    engine_ = engine_kind_ == "tlm" ? harris::make_tlm_engine() : harris::make_rtl_engine();
+
+    for (const RegisterSpec& spec : register_table()) {
+        const std::string reg = spec.name;
+        if (reg == "CTRL")
+            registers.add(spec, [this] { return irq_enable_ ? CTRL_IRQ_ENABLE : 0u; },
+                          [this](std::uint32_t v) { control_write(v); });
+        else if (reg == "STATUS")
+            registers.add(spec,
+                          [this] {
+                              return (busy_ ? STATUS_BUSY : 0u) | (done_ ? STATUS_DONE : 0u) |
+                                     (error_ ? STATUS_ERROR : 0u) | (overflow_ ? STATUS_OVERFLOW : 0u);
+                          },
+                          [this](std::uint32_t v) { status_write(v); });
+        else
+            registers.add(spec);
+    }
+    // The scenario's threshold and window are what the firmware finds until it writes its own.
+    registers.value(THRESHOLD) = static_cast<std::uint32_t>(cfg.integer("threshold"));
+    registers.value(NMS_WINDOW) = static_cast<std::uint32_t>(cfg.integer("nms_window"));
+
+    SC_THREAD(sequencer);
+    SC_THREAD(read_dma);
+}
+
+void HarrisCore::control_write(std::uint32_t value) {
+    irq_enable_ = (value & CTRL_IRQ_ENABLE) != 0;
+    update_irq();
+    if (!(value & CTRL_START)) return;
+    if (busy_) {
+        log::warning(name(), "CTRL.START written while a run is in progress: ignored");
+        return;
+    }
+    busy_ = true;
+    done_ = error_ = overflow_ = false;
+    update_irq();
+    // The run starts at the CPU's local time of the write, which may be ahead of SystemC time.
+    start_event_.notify(access_time() - sc_core::sc_time_stamp());
+}
+
+void HarrisCore::status_write(std::uint32_t value) {
+    if ((value & STATUS_DONE) && done_) {
+        done_ = false;
+        if (!runs_.empty() && !runs_.back().acknowledged_yet) {
+            runs_.back().acknowledged = access_time();
+            runs_.back().acknowledged_yet = true;
+        }
+    }
+    if (value & STATUS_ERROR) error_ = false;
+    update_irq();
+}
+
+void HarrisCore::update_irq() {
+    if (irq) irq(irq_enable_ && (done_ || error_));
+}
+
+bool HarrisCore::refuse(const std::string& why) {
+    log::warning(name(), "run refused: " + why);
+    ++runs_refused_;
+    busy_ = false;
+    error_ = true;
+    update_irq();
+    return false;
+}
+
+bool HarrisCore::check_buffers(const std::vector<Buffer>& buffers) {
+    for (const Buffer& b : buffers) {
+        if (b.address >= ddr2_base_ && b.address - ddr2_base_ <= ddr2_size_ &&
+            b.bytes <= ddr2_size_ - (b.address - ddr2_base_))
+            continue;
+        registers.value(ERROR_ADDR) = static_cast<std::uint32_t>(b.address);
+        error_ = true;
+        busy_ = false;
+        update_irq();
+        run_.fail(StopKind::BusError,
+                  fmt::format("{}: DMA bus error: {} = 0x{:08x} with {} bytes lies outside DDR2 "
+                              "[0x{:08x}, 0x{:08x}); the core's DMA can only reach DDR2",
+                              name(), b.register_name, b.address, b.bytes, ddr2_base_, ddr2_base_ + ddr2_size_));
+        return false;
+    }
+    return true;
+}
+
+sc_core::sc_time HarrisCore::clock_ceil(const sc_core::sc_time& t, const sc_core::sc_time& period) const {
+    const sc_dt::uint64 p = period.value();
+    const sc_dt::uint64 cycles = (t.value() + p - 1) / p;
+    return sc_core::sc_time::from_value(cycles * p);
+}
+
+bool HarrisCore::transfer(tlm::tlm_command command, std::uint64_t address, std::uint8_t* data, unsigned length,
+                          std::array<sc_core::sc_time, kDdr2WaitReasons>* split) {
+    tlm::tlm_generic_payload trans;
+    trans.set_command(command);
+    trans.set_address(address - dma_base_);
+    trans.set_data_ptr(data);
+    trans.set_data_length(length);
+    trans.set_streaming_width(length);
+    trans.set_byte_enable_ptr(nullptr);
+    trans.set_dmi_allowed(false);
+    trans.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+    Ddr2AccessInfo info;
+    trans.set_extension(&info);
+    const sc_core::sc_time before = sc_core::sc_time_stamp();
+    sc_core::sc_time delay = sc_core::SC_ZERO_TIME;
+    dma->b_transport(trans, delay);
+    trans.clear_extension(&info);  // it lives on this stack frame, not in the payload's
+    // Reads wait for their data. Writes are posted into the DMA's write buffer: only the time the
+    // memory itself blocked the call (a full controller queue) holds the pipeline up.
+    if (command == tlm::TLM_READ_COMMAND && delay != sc_core::SC_ZERO_TIME) wait(delay);
+    if (trans.get_response_status() != tlm::TLM_OK_RESPONSE) {
+        error_ = true;
+        registers.value(ERROR_ADDR) = static_cast<std::uint32_t>(address);
+        run_.fail(StopKind::BusError,
+                  fmt::format("{}: DMA {} of {} bytes at 0x{:08x} failed: {}", name(),
+                              command == tlm::TLM_READ_COMMAND ? "read" : "write", length, address,
+                              trans.get_response_string()));
+        return false;
+    }
+    if (split) {
+        // Where the DDR2 says the time went; a memory that does not say (the functional model, or a
+        // target that is not DDR2) is all access time.
+        auto& parts = *split;
+        parts.fill(sc_core::SC_ZERO_TIME);
+        const sc_core::sc_time elapsed = sc_core::sc_time_stamp() - before;
+        if (info.timed && !info.posted) {
+            parts[static_cast<std::size_t>(Ddr2WaitReason::Arbitration)] = info.port_wait + info.queue_wait;
+            parts[static_cast<std::size_t>(Ddr2WaitReason::Refresh)] = info.refresh_wait;
+            parts[static_cast<std::size_t>(Ddr2WaitReason::RowMiss)] = info.bank_wait;
+            parts[static_cast<std::size_t>(Ddr2WaitReason::Access)] = info.transfer;
+        } else if (info.timed) {
+            parts[static_cast<std::size_t>(Ddr2WaitReason::Arbitration)] = elapsed;  // a full port queue
+        } else {
+            parts[static_cast<std::size_t>(Ddr2WaitReason::Access)] = elapsed;
+        }
+    }
+    return true;
+}
+
+bool HarrisCore::peek(std::uint64_t address, std::vector<std::uint8_t>& bytes) {
+    tlm::tlm_generic_payload trans;
+    trans.set_command(tlm::TLM_READ_COMMAND);
+    trans.set_address(address - dma_base_);
+    trans.set_data_ptr(bytes.data());
+    trans.set_data_length(static_cast<unsigned>(bytes.size()));
+    trans.set_streaming_width(static_cast<unsigned>(bytes.size()));
+    if (dma->transport_dbg(trans) == bytes.size()) return true;
+    run_.fail(StopKind::BusError, fmt::format("{}: debug read of {} bytes at 0x{:08x} failed", name(), bytes.size(), address));
+    return false;
+}
+
+void HarrisCore::read_dma() {
+    while (true) {
+        while (!reading_) wait(read_start_);
+        const std::size_t total = input_.size();
+        std::size_t pos = 0;
+        while (pos < total) {
+            while (pos - input_consumed_ >= kReadFifoBytes) wait(input_consumed_event_);
+            const unsigned n = static_cast<unsigned>(std::min<std::size_t>(kBurstBytes, total - pos));
+            BurstWait burst{pos + n, {}};
+            if (!transfer(tlm::TLM_READ_COMMAND, input_addr_ + pos, input_.data() + pos, n, &burst.split)) return;
+            ++bursts_read_;
+            pos += n;
+            burst_waits_.push_back(burst);
+            input_arrived_ = pos;
+            input_arrived_event_.notify();
+        }
+        reading_ = false;
+    }
+}
+
+sc_core::sc_time HarrisCore::write_out(std::vector<std::uint8_t>& bytes, std::size_t& written, std::uint64_t base,
+                                      bool flush) {
+    const sc_core::sc_time before = sc_core::sc_time_stamp();
+    while (bytes.size() - written >= kBurstBytes || (flush && written < bytes.size())) {
+        const unsigned n = static_cast<unsigned>(std::min<std::size_t>(kBurstBytes, bytes.size() - written));
+        if (!transfer(tlm::TLM_WRITE_COMMAND, base + written, bytes.data() + written, n, nullptr)) break;
+        ++bursts_written_;
+        written += n;
+    }
+    return sc_core::sc_time_stamp() - before;
+}
+
+void HarrisCore::run_pass(harris::Pass pass, std::uint64_t input_addr, sc_core::sc_time period, HarrisRun& record) {
+    using harris::Pass;
+    harris::PassSetup setup;
+    setup.pass = pass;
+    setup.width = record.width;
+    setup.height = record.height;
+    setup.params.threshold = registers.value(THRESHOLD);
+    setup.params.nms_window = static_cast<int>(registers.value(NMS_WINDOW));
+    const std::size_t word_bytes = harris::input_word_bytes(pass);
+    const std::size_t words = static_cast<std::size_t>(record.width) * static_cast<std::size_t>(record.height);
+
+    input_.assign(words * word_bytes, 0);
+    input_arrived_ = input_consumed_ = 0;
+    burst_waits_.clear();
+    input_addr_ = input_addr;
+    if (engine_->reads_input_up_front()) {
+        std::vector<std::uint8_t> whole(input_.size());
+        if (!peek(input_addr, whole)) return;
+        engine_->start(setup, whole);
+    } else {
+        engine_->start(setup, input_);
+    }
+    reading_ = true;
+    read_start_.notify();
+
+    const std::uint64_t store_addr = registers.value(STORE_ADDR);
+    const std::uint64_t map_addr = registers.value(MAP_ADDR);
+    const std::uint64_t corner_addr = registers.value(CORNER_ADDR);
+    const std::size_t corner_cap = static_cast<std::size_t>(registers.value(CORNER_MAX)) * harris::kCornerBytes;
+    harris::PassOutputs out;
+    std::size_t store_written = 0, map_written = 0, corners_written = 0;
+    std::uint64_t busy_cycles = 0, stall_cycles = 0;
+
+    auto issue_writes = [&](bool flush) {
+        sc_core::sc_time blocked;
+        if (pass == Pass::Stage1) blocked += write_out(out.store, store_written, store_addr, flush);
+        if (map_addr) blocked += write_out(out.map, map_written, map_addr, flush);
+        else out.map.clear();  // MAP_ADDR = 0: the map is not written
+        if (out.corners.size() > corner_cap) out.corners.resize(corner_cap);  // the rest are only counted
+        blocked += write_out(out.corners, corners_written, corner_addr, flush);
+        return blocked;
+    };
+    // While a write waits for room in a full controller queue the pipeline stands still: a stall, to
+    // the next clock edge, charged as arbitration (the controller is serving someone else or behind).
+    auto charge_write_block = [&](const sc_core::sc_time& blocked) {
+        if (blocked == sc_core::SC_ZERO_TIME) return;
+        const sc_core::sc_time stalled = clock_ceil(blocked, period);
+        wait(stalled - blocked);
+        stall_cycles += static_cast<std::uint64_t>(stalled / period);
+        record.ddr2_wait[static_cast<std::size_t>(Ddr2WaitReason::Arbitration)] += stalled;
+    };
+
+    while (!run_.stopped()) {
+        const std::size_t available = std::min(words, input_arrived_ / word_bytes);
+        const harris::BatchResult batch = engine_->run(kBatchCycles, available, out);
+        busy_cycles += batch.cycles;
+        if (batch.cycles) wait(period * static_cast<double>(batch.cycles));
+        input_consumed_ = available * word_bytes;
+        while (!burst_waits_.empty() && burst_waits_.front().end_byte <= input_consumed_) burst_waits_.pop_front();
+        input_consumed_event_.notify();
+        charge_write_block(issue_writes(false));
+        if (batch.done) break;
+        if (!batch.starved || available < std::min(words, input_arrived_ / word_bytes)) continue;
+        // The next word has not arrived: the pipeline stands still until it does, to the next clock edge.
+        const sc_core::sc_time stall_start = sc_core::sc_time_stamp();
+        while (input_arrived_ / word_bytes <= available && !run_.stopped()) wait(input_arrived_event_);
+        const sc_core::sc_time stalled = clock_ceil(sc_core::sc_time_stamp() - stall_start, period);
+        wait(stall_start + stalled - sc_core::sc_time_stamp());
+        stall_cycles += static_cast<std::uint64_t>(stalled / period);
+        // Charge the stall to the reasons the awaited burst was late for, in proportion.
+        const BurstWait& awaited = burst_waits_.front();
+        sc_core::sc_time total;
+        for (const auto& t : awaited.split) total += t;
+        sc_core::sc_time charged;
+        for (std::size_t i = 0; i + 1 < kDdr2WaitReasons; ++i) {
+            const sc_core::sc_time part =
+                total == sc_core::SC_ZERO_TIME ? sc_core::SC_ZERO_TIME : stalled * (awaited.split[i] / total);
+            record.ddr2_wait[i] += part;
+            charged += part;
+        }
+        record.ddr2_wait[kDdr2WaitReasons - 1] += stalled - charged;
+    }
+    reading_ = false;
+    record.cycles += busy_cycles + stall_cycles;
+    record.stall_cycles += stall_cycles;
+    record.pixels += words;
+    record.corners += out.corner_count;
+
+    // The formula's milestones split the busy clocks; the engine's own count closes the last stage,
+    // so the stages sum to what was simulated even if an engine disagreed with the formula.
+    harris::PassMilestones m = harris::pass_milestones(setup);
+    m.done = busy_cycles;
+    m.last_response = std::min(m.last_response, m.done);
+    m.last_store_word = std::min(m.last_store_word, m.last_response ? m.last_response : m.done);
+    auto at = [&](std::uint64_t cycles) { return period * static_cast<double>(cycles); };
+    switch (pass) {
+    case Pass::Fused:
+        record.stage1 += at(m.last_store_word);
+        record.stage2 += at(m.last_response - m.last_store_word);
+        record.nms += at(m.done - m.last_response);
+        break;
+    case Pass::Stage1: record.stage1 += at(m.done); break;
+    case Pass::Stage2:
+        record.stage2 += at(m.last_response);
+        record.nms += at(m.done - m.last_response);
+        break;
+    }
+    // What is still in the write buffers drains after the pipeline is done: for stage 1 that is the
+    // intermediate store's tail, after the last pass it is the result write.
+    const sc_core::sc_time drain_start = sc_core::sc_time_stamp();
+    issue_writes(true);
+    (pass == Pass::Stage1 ? record.intermediate_store : record.result_write) += sc_core::sc_time_stamp() - drain_start;
+}
+
+void HarrisCore::sequencer() {
+    while (true) {
+        wait(start_event_);
+        HarrisRun record;
+        record.start = sc_core::sc_time_stamp();
+        record.frame_addr = registers.value(FRAME_ADDR);
+        record.width = static_cast<int>(registers.value(FRAME_SIZE) & 0xffff);
+        record.height = static_cast<int>(registers.value(FRAME_SIZE) >> 16);
+        const std::uint32_t threshold = registers.value(THRESHOLD);
+        const std::uint32_t window = registers.value(NMS_WINDOW);
+        if (record.width < 1 || record.width > harris::kMaxFrameWidth || record.height < 1 ||
+            record.height > harris::kMaxFrameHeight) {
+            refuse(fmt::format("FRAME_SIZE {} x {} outside 1..{} x 1..{}", record.width, record.height,
+                               harris::kMaxFrameWidth, harris::kMaxFrameHeight));
+            continue;
+        }
+        if (window < harris::kMinNmsWindow || window > harris::kMaxNmsWindow) {
+            refuse(fmt::format("NMS_WINDOW {} outside {}..{}", window, harris::kMinNmsWindow, harris::kMaxNmsWindow));
+            continue;
+        }
+        if (threshold > harris::kMaxThreshold) {
+            refuse(fmt::format("THRESHOLD 0x{:08x} above 0x7fffffff (R is a signed 32-bit word)", threshold));
+            continue;
+        }
+        const std::uint64_t pixels = static_cast<std::uint64_t>(record.width) * static_cast<std::uint64_t>(record.height);
+        std::vector<Buffer> buffers = {{record.frame_addr, pixels * harris::kPixelBytes, "FRAME_ADDR"}};
+        if (!store_onchip_) buffers.push_back({registers.value(STORE_ADDR), pixels * harris::kStoreWordBytes, "STORE_ADDR"});
+        if (registers.value(MAP_ADDR)) buffers.push_back({registers.value(MAP_ADDR), pixels * harris::kMapWordBytes, "MAP_ADDR"});
+        if (registers.value(CORNER_MAX))
+            buffers.push_back({registers.value(CORNER_ADDR), std::uint64_t{registers.value(CORNER_MAX)} * harris::kCornerBytes,
+                               "CORNER_ADDR"});
+        if (!check_buffers(buffers)) continue;
+        ++runs_started_;
+        const auto host_start = std::chrono::steady_clock::now();
+
+        if (store_onchip_) {
+            run_pass(harris::Pass::Fused, record.frame_addr, stage1_period_, record);
+        } else {
+            run_pass(harris::Pass::Stage1, record.frame_addr, stage1_period_, record);
+            if (!run_.stopped()) run_pass(harris::Pass::Stage2, registers.value(STORE_ADDR), stage2_period_, record);
+        }
+        host_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - host_start).count();
+        if (run_.stopped()) continue;
+        record.done = sc_core::sc_time_stamp();
+        registers.value(CORNER_COUNT) = static_cast<std::uint32_t>(record.corners);
+        registers.value(CYCLES) = static_cast<std::uint32_t>(record.cycles);
+        registers.value(STALL_CYCLES) = static_cast<std::uint32_t>(record.stall_cycles);
+        overflow_ = record.corners > registers.value(CORNER_MAX);
+        runs_.push_back(record);
+        busy_ = false;
+        done_ = true;
+        update_irq();
+    }
+}
+
+nlohmann::ordered_json HarrisCore::host_metrics() const {
+    std::uint64_t cycles = 0;
+    for (const HarrisRun& r : runs_) cycles += r.cycles;
+    return {{"wall_s", host_seconds_},
+            {"cycles", cycles},
+            {"cycles_per_s", host_seconds_ > 0 ? static_cast<double>(cycles) / host_seconds_ : 0.0}};
+}
+
+nlohmann::ordered_json HarrisCore::metrics() const {
+    nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+    for (const HarrisRun& r : runs_) runs.push_back(r.to_json());
+    std::uint64_t cycles = 0, pixels = 0;
+    for (const HarrisRun& r : runs_) {
+        cycles += r.cycles;
+        pixels += r.pixels;
+    }
+    return {{"model", engine_kind_},
+            {"engine", engine_->name()},
+            {"store", store_onchip_ ? "onchip" : "ddr2"},
+            {"runs", runs_.size()},
+            {"runs_refused", runs_refused_},
+            {"cycles", cycles},
+            {"pixels_per_clock", cycles ? static_cast<double>(pixels) / static_cast<double>(cycles) : 0.0},
+            {"bursts_read", bursts_read_},
+            {"bursts_written", bursts_written_},
+            {"run_records", runs}};
+}
+
+}  // namespace rvp

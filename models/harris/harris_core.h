@@ -1,0 +1,122 @@
+// The Harris corner core as the SoC sees it: registers for the firmware, a read DMA that streams the
+// frame (or the intermediate store) from DDR2 into the pipeline, write DMAs for the store, the corner
+// map and the corner list, and a done interrupt. Inside, a HarrisEngine (the Verilated RTL or the
+// TLM model) is clocked in batches; SystemC time advances once per batch, and when the read DMA is
+// late the pipeline stands still (a stall, attributed to the DDR2's reason for the delay).
+//
+// Every run leaves a HarrisRun record whose stage durations sum exactly to its span, start to the
+// firmware's acknowledgement; vp/platform/corner_latency builds the per-frame report from them.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+
+#include "common/register_device.h"
+#include "common/run_control.h"
+#include "harris/harris_engine.h"
+#include "vp/config/config.h"
+
+namespace rvp {
+
+// Why the pipeline waited for DDR2 (the read it waited for, or the write queue that was full).
+enum class Ddr2WaitReason { Arbitration, Refresh, RowMiss, Access };
+inline constexpr std::size_t kDdr2WaitReasons = 4;
+const char* ddr2_wait_reason_name(Ddr2WaitReason reason);
+
+struct HarrisRun {
+    std::uint32_t frame_addr = 0;
+    int width = 0, height = 0;
+    sc_core::sc_time start;         // firmware wrote CTRL.START
+    sc_core::sc_time done;          // results in DDR2, interrupt raised
+    sc_core::sc_time acknowledged;  // firmware cleared STATUS.DONE
+    bool acknowledged_yet = false;
+    std::uint64_t cycles = 0;        // all passes, stalls included
+    std::uint64_t stall_cycles = 0;  // clocks the pipeline waited for DDR2
+    std::uint64_t pixels = 0;        // width x height per pass, summed
+    std::uint64_t corners = 0;
+    // Stages (they sum to done - start): pipeline work only; waits are under ddr2_wait.
+    sc_core::sc_time stage1, intermediate_store, stage2, nms, result_write;
+    std::array<sc_core::sc_time, kDdr2WaitReasons> ddr2_wait{};
+    sc_core::sc_time interrupt_to_firmware() const { return acknowledged - done; }
+    nlohmann::ordered_json to_json() const;
+};
+
+class HarrisCore : public RegisterDevice {
+public:
+    static const std::vector<RegisterSpec>& register_table();
+#define RVP_REGS_FILE "harris/harris_regs.def"
+#include "common/register_offsets.inc"
+#undef RVP_REGS_FILE
+
+    // The DMA engines' initiator: bound to a DDR2 port (offsets into DDR2) or to the bus (CPU-view
+    // addresses): `dma_base` is what is subtracted from a CPU-view address before it is sent.
+    tlm_utils::simple_initiator_socket<HarrisCore> dma;
+
+    SC_HAS_PROCESS(HarrisCore);
+    // `cfg` is model "harris"; [ddr2_base, ddr2_base + ddr2_size) is the window every buffer must lie in.
+    HarrisCore(sc_core::sc_module_name name, const config::Section& cfg, RunControl& run,
+               std::uint64_t ddr2_base, std::uint64_t ddr2_size, std::uint64_t dma_base);
+
+    std::function<void(bool)> irq;  // level, to the interrupt controller
+
+    const std::vector<HarrisRun>& runs() const { return runs_; }
+    nlohmann::ordered_json metrics() const;
+    // Speed report only (the report's `host` section): wall time spent from START to DONE, which
+    // includes whatever else the VP simulated meanwhile, and the core clocks run in it.
+    nlohmann::ordered_json host_metrics() const;
+
+private:
+    struct Buffer { std::uint64_t address; std::uint64_t bytes; const char* register_name; };
+    struct BurstWait { std::size_t end_byte; std::array<sc_core::sc_time, kDdr2WaitReasons> split; };
+
+    void sequencer();     // SC_THREAD: runs the passes of each started frame
+    void read_dma();      // SC_THREAD: streams the current pass's input into input_
+    void control_write(std::uint32_t value);
+    void status_write(std::uint32_t value);
+    bool refuse(const std::string& why);  // bad register values: STATUS.ERROR, no run
+    bool check_buffers(const std::vector<Buffer>& buffers);
+    void run_pass(harris::Pass pass, std::uint64_t input_addr, sc_core::sc_time period, HarrisRun& record);
+    // Writes the whole bursts of `bytes` past `written` (all of it if `flush`); returns the time the
+    // memory held the DMA up (a full write queue).
+    sc_core::sc_time write_out(std::vector<std::uint8_t>& bytes, std::size_t& written, std::uint64_t base, bool flush);
+    // One DMA transaction; on a bus error ends the run (exit 3) and returns false.
+    bool transfer(tlm::tlm_command command, std::uint64_t address, std::uint8_t* data, unsigned length,
+                  std::array<sc_core::sc_time, kDdr2WaitReasons>* split);
+    bool peek(std::uint64_t address, std::vector<std::uint8_t>& bytes);  // debug read, for the TLM engine
+    void update_irq();
+    sc_core::sc_time clock_ceil(const sc_core::sc_time& t, const sc_core::sc_time& period) const;
+
+    RunControl& run_;
+    std::unique_ptr<harris::HarrisEngine> engine_;
+    std::string engine_kind_;
+    bool store_onchip_;
+    sc_core::sc_time stage1_period_, stage2_period_;
+    std::uint64_t ddr2_base_, ddr2_size_, dma_base_;
+
+    bool busy_ = false, done_ = false, error_ = false, overflow_ = false, irq_enable_ = false;
+    sc_core::sc_event start_event_;
+    std::vector<HarrisRun> runs_;
+
+    // The pass being streamed: input_ fills from the front as the read DMA's bursts arrive.
+    std::vector<std::uint8_t> input_;
+    std::uint64_t input_addr_ = 0;
+    std::size_t input_arrived_ = 0, input_consumed_ = 0;
+    std::deque<BurstWait> burst_waits_;  // DDR2 reasons of bursts not consumed yet
+    sc_core::sc_event read_start_, input_arrived_event_, input_consumed_event_;
+    bool reading_ = false;
+
+    double host_seconds_ = 0;
+    std::uint64_t runs_started_ = 0, runs_refused_ = 0, bursts_read_ = 0, bursts_written_ = 0;
+};
+
+}  // namespace rvp

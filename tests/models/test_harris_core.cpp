@@ -1,0 +1,235 @@
+// The Harris core device: both engines (Verilated RTL and TLM) behind the same registers and DMA,
+// against the reference model, in ideal memory and in slow memory, plus its error paths.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "bus_probe.h"
+#include "common/run_control.h"
+#include "harris/harris_core.h"
+#include "harris/ref/harris_keys.h"
+#include "harris/ref/harris_ref.h"
+#include "harris/rtl_model/harris_cycles.h"
+#include "harris_test_data.h"
+#include "memory/memory.h"
+#include "vp/config/config.h"
+
+using namespace rvp;
+
+namespace {
+
+constexpr std::uint64_t kDdr2Base = 0x80000000;
+constexpr std::uint64_t kDdr2Size = 16u << 20;
+constexpr std::uint32_t kFrame = 0x80000000, kStore = 0x80100000, kMap = 0x80400000, kCorners = 0x80600000;
+constexpr std::uint32_t kCornerMax = 4096;
+
+config::Registry harris_registry() {
+    config::Registry r;
+    r.add(harris::harris_config_spec());
+    return r;
+}
+
+// One core, its DDR2 stand-in (a Memory of `latency` per access) and a register probe.
+struct Bench {
+    config::Registry registry = harris_registry();
+    config::Settings settings{registry};
+    RunControl run;
+    Memory ddr2;
+    std::unique_ptr<HarrisCore> core;
+    test::BusProbe probe;
+    bool irq = false;
+
+    Bench(const char* name, const std::vector<std::pair<std::string, std::string>>& keys, sc_core::sc_time latency)
+        : ddr2((std::string(name) + "_ddr2").c_str(), kDdr2Size, latency, latency),
+          probe((std::string(name) + "_probe").c_str()) {
+        for (const auto& [k, v] : keys) settings.set("harris", k, v, config::Origin{"test", 0, 0});
+        core = std::make_unique<HarrisCore>(name, settings.section("harris"), run, kDdr2Base, kDdr2Size, kDdr2Base);
+        core->dma.bind(ddr2.socket);
+        probe.socket.bind(core->socket);
+        core->irq = [this](bool level) { irq = level; };
+    }
+
+    void load(const Image555& frame) {
+        for (std::size_t i = 0; i < frame.pixels.size(); ++i) {  // camera byte order: high byte first
+            ddr2.data()[2 * i] = static_cast<std::uint8_t>(frame.pixels[i] >> 8);
+            ddr2.data()[2 * i + 1] = static_cast<std::uint8_t>(frame.pixels[i]);
+        }
+    }
+    // Call after elaboration (sc_start(SC_ZERO_TIME)): the core's threads must be waiting for START.
+    void start(const Image555& frame, std::uint32_t frame_addr = kFrame) {
+        probe.write32(HarrisCore::FRAME_SIZE, static_cast<std::uint32_t>(frame.height) << 16 | static_cast<std::uint32_t>(frame.width));
+        probe.write32(HarrisCore::FRAME_ADDR, frame_addr);
+        probe.write32(HarrisCore::STORE_ADDR, kStore);
+        probe.write32(HarrisCore::MAP_ADDR, kMap);
+        probe.write32(HarrisCore::CORNER_ADDR, kCorners);
+        probe.write32(HarrisCore::CORNER_MAX, kCornerMax);
+        probe.write32(HarrisCore::CTRL, 3);  // START | IRQ_ENABLE
+    }
+    std::vector<harris::Corner> corners() {
+        const std::uint32_t n = probe.read32(HarrisCore::CORNER_COUNT);
+        std::vector<harris::Corner> out;
+        const std::uint8_t* p = ddr2.data() + (kCorners - kDdr2Base);
+        for (std::uint32_t i = 0; i < n && i < kCornerMax; ++i, p += 8) {
+            harris::Corner c;
+            c.x = p[0] | p[1] << 8;
+            c.y = p[2] | p[3] << 8;
+            std::int32_t r;
+            std::memcpy(&r, p + 4, 4);
+            c.response = r;
+            out.push_back(c);
+        }
+        return out;
+    }
+    std::vector<std::int32_t> map(std::size_t pixels) {
+        std::vector<std::int32_t> out(pixels);
+        std::memcpy(out.data(), ddr2.data() + (kMap - kDdr2Base), pixels * 4);
+        return out;
+    }
+};
+
+Image555 test_frame() {
+    // A real chessboard view when the shared data is there, else a synthetic one: the checks do not
+    // depend on which (both engines and the reference see the same frame).
+    if (harris::testing::shared_data_missing().empty())
+        return to_image555(harris::testing::load_test_images(false).front().bgr);
+    Image555 f(640, 480);
+    for (int y = 0; y < f.height; ++y)
+        for (int x = 0; x < f.width; ++x) {
+            const bool dark = ((x / 40) + (y / 40)) % 2;
+            f.at(x, y) = dark ? Image555::pack(3, 4, 5) : Image555::pack(28, 27, 26);
+        }
+    return f;
+}
+
+sc_core::sc_time sum_of_stages(const HarrisRun& r) {
+    sc_core::sc_time t = r.stage1 + r.intermediate_store + r.stage2 + r.nms + r.result_write;
+    for (const auto& w : r.ddr2_wait) t += w;
+    return t;
+}
+
+// Loads `frame` into both benches, starts both cores on it and simulates until both have finished.
+void run_both(Bench& a, Bench& b, const Image555& frame) {
+    a.load(frame);
+    b.load(frame);
+    sc_core::sc_start(sc_core::SC_ZERO_TIME);
+    a.start(frame);
+    b.start(frame);
+    for (int i = 0; i < 1000; ++i) {
+        sc_core::sc_start(sc_core::sc_time(100, sc_core::SC_US));
+        if ((a.run.stopped() || !a.core->runs().empty()) && (b.run.stopped() || !b.core->runs().empty())) break;
+    }
+    ASSERT_EQ(a.core->runs().size(), 1u) << a.run.message();
+    ASSERT_EQ(b.core->runs().size(), 1u) << b.run.message();
+}
+
+}  // namespace
+
+// In memory without latency both engines give the reference's corners and map bit for bit, and
+// the same clock count, which is the cycle formula's: the TLM model is the RTL's timing, exactly.
+TEST(HarrisCore, RtlAndTlmAgreeWithReferenceInIdealMemory) {
+    Bench rtl("harris_rtl", {{"model", "rtl"}, {"store", "ddr2"}}, sc_core::SC_ZERO_TIME);
+    Bench tlm("harris_tlm", {{"model", "tlm"}, {"store", "ddr2"}}, sc_core::SC_ZERO_TIME);
+    const Image555 frame = test_frame();
+    run_both(rtl, tlm, frame);
+    if (HasFatalFailure()) return;
+
+    harris::HarrisParams params;  // the registers' reset values are the keys' defaults
+    const harris::HarrisFrameResult expected = harris::detect_corners(frame, params);
+    EXPECT_EQ(rtl.corners(), expected.corners);
+    EXPECT_EQ(tlm.corners(), expected.corners);
+    EXPECT_EQ(rtl.map(frame.pixels.size()), expected.corner_map.values);
+    EXPECT_EQ(tlm.map(frame.pixels.size()), expected.corner_map.values);
+
+    const HarrisRun& r = rtl.core->runs().front();
+    const HarrisRun& t = tlm.core->runs().front();
+    const std::uint64_t formula =
+        harris::harris_rtl_cycles(harris::HarrisPass::Stage1, frame.width, frame.height, params.nms_window) +
+        harris::harris_rtl_cycles(harris::HarrisPass::Stage2, frame.width, frame.height, params.nms_window);
+    EXPECT_EQ(r.stall_cycles, 0u);
+    EXPECT_EQ(r.cycles, formula);
+    EXPECT_EQ(t.cycles, formula);
+    EXPECT_EQ(r.done - r.start, t.done - t.start);
+    EXPECT_EQ(sum_of_stages(r), r.done - r.start);
+    EXPECT_TRUE(rtl.irq);
+}
+
+// The on-chip store runs both stages as one pipeline: W*H + fill clocks at one pixel per clock.
+TEST(HarrisCore, FusedPassTakesOnePixelPerClock) {
+    Bench rtl("harris_rtl", {{"model", "rtl"}, {"store", "onchip"}}, sc_core::SC_ZERO_TIME);
+    Bench tlm("harris_tlm", {{"model", "tlm"}, {"store", "onchip"}}, sc_core::SC_ZERO_TIME);
+    const Image555 frame = test_frame();
+    run_both(rtl, tlm, frame);
+    if (HasFatalFailure()) return;
+    const HarrisRun& r = rtl.core->runs().front();
+    const std::uint64_t formula = harris::harris_rtl_cycles(harris::HarrisPass::Fused, frame.width, frame.height, 5);
+    EXPECT_EQ(r.cycles, formula);
+    EXPECT_EQ(tlm.core->runs().front().cycles, formula);
+    EXPECT_GT(static_cast<double>(r.pixels) / static_cast<double>(r.cycles), 0.98);
+    EXPECT_EQ(rtl.corners(), tlm.corners());
+    EXPECT_EQ(sum_of_stages(r), r.done - r.start);
+    EXPECT_EQ(r.stage1 + r.stage2 + r.nms, sc_core::sc_time(5, sc_core::SC_NS) * static_cast<double>(formula));
+}
+
+// A slow memory stalls the pipeline; the results do not change, the clock count grows by exactly the
+// stalls, and the stalls show up as DDR2 waits.
+TEST(HarrisCore, SlowMemoryStallsWithoutChangingResults) {
+    Bench fast("harris_fast", {{"model", "rtl"}}, sc_core::SC_ZERO_TIME);
+    Bench slow("harris_slow", {{"model", "rtl"}}, sc_core::sc_time(400, sc_core::SC_NS));
+    const Image555 frame = test_frame();
+    run_both(fast, slow, frame);
+    if (HasFatalFailure()) return;
+    const HarrisRun& f = fast.core->runs().front();
+    const HarrisRun& s = slow.core->runs().front();
+    EXPECT_EQ(slow.corners(), fast.corners());
+    EXPECT_GT(s.stall_cycles, 0u);
+    EXPECT_EQ(s.cycles, f.cycles + s.stall_cycles);
+    sc_core::sc_time waits;
+    for (const auto& w : s.ddr2_wait) waits += w;
+    EXPECT_GT(waits, sc_core::SC_ZERO_TIME);
+    EXPECT_EQ(sum_of_stages(s), s.done - s.start);
+}
+
+// A frame address outside DDR2 is a firmware bug the core cannot survive: the run ends (exit 3
+// in robot-vp) with a message naming the register, the address and the window.
+TEST(HarrisCore, FrameOutsideDdr2EndsTheRunWithABusError) {
+    Bench b("harris", {}, sc_core::SC_ZERO_TIME);
+    sc_core::sc_start(sc_core::SC_ZERO_TIME);
+    b.start(test_frame(), 0x40000000);
+    sc_core::sc_start(sc_core::sc_time(10, sc_core::SC_US));
+    EXPECT_EQ(b.run.kind(), StopKind::BusError);
+    EXPECT_NE(b.run.message().find("FRAME_ADDR = 0x40000000"), std::string::npos) << b.run.message();
+    EXPECT_NE(b.run.message().find("outside DDR2"), std::string::npos) << b.run.message();
+}
+
+// Bad register values refuse the run with STATUS.ERROR and the interrupt; the simulation goes on.
+TEST(HarrisCore, BadNmsWindowIsRefused) {
+    Bench b("harris", {}, sc_core::SC_ZERO_TIME);
+    sc_core::sc_start(sc_core::SC_ZERO_TIME);
+    b.probe.write32(HarrisCore::NMS_WINDOW, 9);
+    b.start(test_frame());
+    sc_core::sc_start(sc_core::sc_time(10, sc_core::SC_US));
+    EXPECT_FALSE(b.run.stopped());
+    EXPECT_EQ(b.probe.read32(HarrisCore::STATUS) & 0x5u, 0x4u);  // ERROR, not BUSY
+    EXPECT_TRUE(b.irq);
+    b.probe.write32(HarrisCore::STATUS, 0x4);
+    EXPECT_FALSE(b.irq);
+    EXPECT_TRUE(b.core->runs().empty());
+}
+
+// store = onchip runs both stages on one clock, so different stage clocks are a scenario error.
+TEST(HarrisCore, OnchipStoreNeedsEqualClocks) {
+    config::Registry registry = harris_registry();
+    config::Settings settings(registry);
+    settings.set("harris", "store", "onchip", config::Origin{"s.yaml", 3, 10});
+    settings.set("harris", "stage1_clock", "429MHz", config::Origin{"s.yaml", 4, 17});
+    RunControl run;
+    try {
+        HarrisCore core("harris", settings.section("harris"), run, kDdr2Base, kDdr2Size, kDdr2Base);
+        FAIL() << "accepted different stage clocks with the on-chip store";
+    } catch (const config::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("s.yaml:3:10"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("harris.stage2_clock"), std::string::npos) << e.what();
+    }
+}

@@ -1,0 +1,154 @@
+#include "vp/platform/corner_latency.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/core.h>
+
+namespace rvp {
+
+namespace {
+double us(const sc_core::sc_time& t) { return t.to_seconds() * 1e6; }
+double seconds(const sc_core::sc_time& t) { return t.to_seconds(); }
+
+// The stage columns, in order, with how to read each from a FrameLatency.
+struct Column {
+    const char* name;
+    sc_core::sc_time (*get)(const FrameLatency&);
+};
+const std::vector<Column>& columns() {
+    static const std::vector<Column> list = {
+        {"readout", [](const FrameLatency& f) { return f.readout; }},
+        {"capture_writes", [](const FrameLatency& f) { return f.capture_writes; }},
+        {"core_start_wait", [](const FrameLatency& f) { return f.core_start_wait; }},
+        {"stage1", [](const FrameLatency& f) { return f.stage1; }},
+        {"intermediate_store", [](const FrameLatency& f) { return f.intermediate_store; }},
+        {"stage2", [](const FrameLatency& f) { return f.stage2; }},
+        {"nms", [](const FrameLatency& f) { return f.nms; }},
+        {"result_write", [](const FrameLatency& f) { return f.result_write; }},
+        {"ddr2_wait_arbitration", [](const FrameLatency& f) { return f.ddr2_wait[0]; }},
+        {"ddr2_wait_refresh", [](const FrameLatency& f) { return f.ddr2_wait[1]; }},
+        {"ddr2_wait_row_miss", [](const FrameLatency& f) { return f.ddr2_wait[2]; }},
+        {"ddr2_wait_access", [](const FrameLatency& f) { return f.ddr2_wait[3]; }},
+        {"interrupt_to_firmware", [](const FrameLatency& f) { return f.interrupt_to_firmware; }},
+    };
+    return list;
+}
+}  // namespace
+
+CornerLatencyReport build_corner_latency(const std::vector<CapturedFrame>& captures, const std::vector<HarrisRun>& runs) {
+    CornerLatencyReport report;
+    std::vector<bool> used(runs.size(), false);
+    for (std::size_t i = 0; i < captures.size(); ++i) {
+        const CapturedFrame& c = captures[i];
+        if (c.dropped) {
+            ++report.frames_dropped;
+            continue;
+        }
+        ++report.frames_captured;
+        // The buffer's next overwrite bounds which run can have read this frame.
+        sc_core::sc_time overwritten = sc_core::sc_max_time();
+        for (std::size_t j = i + 1; j < captures.size(); ++j)
+            if (captures[j].buffer == c.buffer && captures[j].camera == c.camera) {
+                overwritten = captures[j].vsync;
+                break;
+            }
+        const HarrisRun* run = nullptr;
+        for (std::size_t r = 0; r < runs.size(); ++r) {
+            if (used[r] || runs[r].frame_addr != c.buffer || !runs[r].acknowledged_yet) continue;
+            if (runs[r].start < c.written || runs[r].start >= overwritten) continue;
+            run = &runs[r];
+            used[r] = true;
+            break;
+        }
+        if (!run) {
+            ++report.frames_without_run;
+            continue;
+        }
+        FrameLatency f;
+        f.camera = c.camera;
+        f.index = c.index;
+        f.vsync = c.vsync;
+        f.readout = c.last_byte - c.vsync;
+        f.capture_writes = c.written - c.last_byte;
+        f.core_start_wait = run->start - c.written;
+        f.stage1 = run->stage1;
+        f.intermediate_store = run->intermediate_store;
+        f.stage2 = run->stage2;
+        f.nms = run->nms;
+        f.result_write = run->result_write;
+        f.ddr2_wait = run->ddr2_wait;
+        f.interrupt_to_firmware = run->interrupt_to_firmware();
+        f.total = run->acknowledged - c.vsync;
+        f.corners = run->corners;
+        f.cycles = run->cycles;
+        f.stall_cycles = run->stall_cycles;
+        f.pixels_per_clock = run->cycles ? static_cast<double>(run->pixels) / static_cast<double>(run->cycles) : 0.0;
+        report.frames.push_back(f);
+    }
+    std::sort(report.frames.begin(), report.frames.end(),
+              [](const FrameLatency& a, const FrameLatency& b) { return a.vsync < b.vsync; });
+    return report;
+}
+
+nlohmann::ordered_json CornerLatencyReport::to_json() const {
+    nlohmann::ordered_json out;
+    out["frames_captured"] = frames_captured;
+    out["frames_dropped"] = frames_dropped;
+    out["frames_without_run"] = frames_without_run;
+    nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+    double max_sum_error = 0;
+    nlohmann::ordered_json mean;
+    for (const Column& col : columns()) mean[std::string(col.name) + "_s"] = 0.0;
+    double mean_total = 0, mean_core = 0;
+    for (const FrameLatency& f : frames) {
+        nlohmann::ordered_json row = {{"camera", f.camera}, {"frame", f.index}};
+        sc_core::sc_time sum;
+        for (const Column& col : columns()) {
+            row[std::string(col.name) + "_s"] = seconds(col.get(f));
+            mean[std::string(col.name) + "_s"] = mean[std::string(col.name) + "_s"].get<double>() + seconds(col.get(f));
+            sum += col.get(f);
+        }
+        const sc_core::sc_time core = sum - f.readout - f.capture_writes - f.core_start_wait - f.interrupt_to_firmware;
+        row["core_s"] = seconds(core);
+        row["total_s"] = seconds(f.total);
+        row["corners"] = f.corners;
+        row["cycles"] = f.cycles;
+        row["stall_cycles"] = f.stall_cycles;
+        row["pixels_per_clock"] = f.pixels_per_clock;
+        max_sum_error = std::max(max_sum_error, std::abs(seconds(sum) - seconds(f.total)));
+        mean_total += seconds(f.total);
+        mean_core += seconds(core);
+        rows.push_back(row);
+    }
+    const double n = frames.empty() ? 1.0 : static_cast<double>(frames.size());
+    for (auto& [key, value] : mean.items()) value = value.get<double>() / n;
+    mean["core_s"] = mean_core / n;
+    mean["total_s"] = mean_total / n;
+    out["frames_reported"] = frames.size();
+    // How far the stages' sum is from the total, worst frame: 0 unless a stage went unaccounted.
+    out["breakdown_error_s"] = max_sum_error;
+    out["mean"] = mean;
+    out["frames"] = rows;
+    return out;
+}
+
+std::string CornerLatencyReport::table() const {
+    if (frames.empty()) return "";
+    std::string out = "corner budget per frame (us):\n";
+    const char* short_names[] = {"readout", "capture", "start", "stage1", "store", "stage2", "nms",
+                                 "result", "d:arb", "d:ref", "d:row", "d:acc", "irq"};
+    out += fmt::format("  {:<10} {:>5}", "camera", "frame");
+    for (const char* n : short_names) out += fmt::format(" {:>8}", n);
+    out += fmt::format(" {:>9} {:>8} {:>6}\n", "total", "corners", "px/clk");
+    for (const FrameLatency& f : frames) {
+        out += fmt::format("  {:<10} {:>5}", f.camera, f.index);
+        for (const Column& col : columns()) out += fmt::format(" {:>8.1f}", us(col.get(f)));
+        out += fmt::format(" {:>9.1f} {:>8} {:>6.3f}\n", us(f.total), f.corners, f.pixels_per_clock);
+    }
+    out += fmt::format("  captured {}, dropped {}, without a corner run {}\n", frames_captured, frames_dropped,
+                       frames_without_run);
+    return out;
+}
+
+}  // namespace rvp
