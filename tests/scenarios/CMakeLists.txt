@@ -15,9 +15,9 @@ rvp_cli_test(scenario.expectation_fails 1 "FAIL  uart.tx_text contains"
              run ${RVP_SCENARIOS}/hello.yaml --out ${OUT}/hello_fail --set firmware=gdb_demo)
 rvp_cli_test(scenario.time_limit 3 "time_limit: time limit of 10us reached"
              run ${RVP_SCENARIOS}/hello.yaml --out ${OUT}/hello_short --set time_limit=10us)
-rvp_cli_test(scenario.check_all 0 "hello.yaml: ok"
-             check ${RVP_SCENARIOS}/hello.yaml ${RVP_SCENARIOS}/irq_demo.yaml ${RVP_SCENARIOS}/fault.yaml
-                   ${RVP_SCENARIOS}/gdb_demo.yaml)
+# Every shipped scenario stays valid.
+file(GLOB shipped_scenarios CONFIGURE_DEPENDS ${RVP_SCENARIOS}/*.yaml)
+rvp_cli_test(scenario.check_all 0 "corner_budget.yaml: ok.*hello.yaml: ok" check ${shipped_scenarios})
 rvp_cli_test(scenario.list_cpu 0 "cpu.quantum  time .*default '10us'" list cpu)
 rvp_cli_test(scenario.show_config 0 "quantum: 2us  # --set cpu.quantum=2us"
              run ${RVP_SCENARIOS}/hello.yaml --show-config --set cpu.quantum=2us)
