@@ -111,6 +111,11 @@ int sc_main(int, char*[]) {
                 "(%.3f ms simulated, %.0f MB/s)\n",
                 reader.wall, reader.transactions / reader.wall / 1e6, reader.simulated.to_seconds() * 1e3,
                 614400.0 / reader.simulated.to_seconds() / 1e6);
-    std::printf("%s\n", ddr2.metrics().dump().c_str());
+    const nlohmann::ordered_json m = ddr2.metrics();
+    std::printf("SystemC timed model, both together: bursts %llu (row hits %llu, misses %llu, conflicts %llu), "
+                "%llu refreshes\n",
+                m["bursts"].get<unsigned long long>(), m["row_hits"].get<unsigned long long>(),
+                m["row_misses"].get<unsigned long long>(), m["row_conflicts"].get<unsigned long long>(),
+                m["refreshes"].get<unsigned long long>());
     return 0;
 }
