@@ -74,6 +74,7 @@ set(RVP_BENCH_SCALE 1 CACHE STRING "Work multiplier of the bench firmware")
 target_compile_definitions(bench PRIVATE BENCH_SCALE=${RVP_BENCH_SCALE}u)
 rvp_add_program(camera_demo)
 rvp_add_program(corner_budget)
+rvp_add_program(dma_fault)
 
 get_property(programs GLOBAL PROPERTY RVP_PROGRAMS)
 if(DEFINED RVP_EXPECTED_PROGRAMS AND NOT programs STREQUAL RVP_EXPECTED_PROGRAMS)
