@@ -6,6 +6,7 @@
 
 #include <fmt/core.h>
 
+#include "common/input_error.h"
 #include "common/log.h"
 #include "ddr2/ddr2_access_info.h"
 
@@ -271,16 +272,16 @@ sc_core::sc_time HarrisCore::write_out(std::vector<std::uint8_t>& bytes, std::si
     return sc_core::sc_time_stamp() - before;
 }
 
-void HarrisCore::run_pass(harris::Pass pass, std::uint64_t input_addr, sc_core::sc_time period, HarrisRun& record) {
+void HarrisCore::run_pass(harris::Pass pass, std::uint64_t input_addr, sc_core::sc_time period, const Job& job,
+                          HarrisRun& record) {
     using harris::Pass;
     harris::PassSetup setup;
     setup.pass = pass;
-    setup.width = record.width;
-    setup.height = record.height;
-    setup.params.threshold = registers.value(THRESHOLD);
-    setup.params.nms_window = static_cast<int>(registers.value(NMS_WINDOW));
+    setup.width = job.width;
+    setup.height = job.height;
+    setup.params = job.params;
     const std::size_t word_bytes = harris::input_word_bytes(pass);
-    const std::size_t words = static_cast<std::size_t>(record.width) * static_cast<std::size_t>(record.height);
+    const std::size_t words = static_cast<std::size_t>(job.width) * static_cast<std::size_t>(job.height);
 
     input_.assign(words * word_bytes, 0);
     input_arrived_ = input_consumed_ = 0;
@@ -296,21 +297,18 @@ void HarrisCore::run_pass(harris::Pass pass, std::uint64_t input_addr, sc_core::
     reading_ = true;
     read_start_.notify();
 
-    const std::uint64_t store_addr = registers.value(STORE_ADDR);
-    const std::uint64_t map_addr = registers.value(MAP_ADDR);
-    const std::uint64_t corner_addr = registers.value(CORNER_ADDR);
-    const std::size_t corner_cap = static_cast<std::size_t>(registers.value(CORNER_MAX)) * harris::kCornerBytes;
+    const std::size_t corner_cap = static_cast<std::size_t>(job.corner_max) * harris::kCornerBytes;
     harris::PassOutputs out;
     std::size_t store_written = 0, map_written = 0, corners_written = 0;
     std::uint64_t busy_cycles = 0, stall_cycles = 0;
 
     auto issue_writes = [&](bool flush) {
         sc_core::sc_time blocked;
-        if (pass == Pass::Stage1) blocked += write_out(out.store, store_written, store_addr, flush);
-        if (map_addr) blocked += write_out(out.map, map_written, map_addr, flush);
+        if (pass == Pass::Stage1) blocked += write_out(out.store, store_written, job.store, flush);
+        if (job.map) blocked += write_out(out.map, map_written, job.map, flush);
         else out.map.clear();  // MAP_ADDR = 0: the map is not written
         if (out.corners.size() > corner_cap) out.corners.resize(corner_cap);  // the rest are only counted
-        blocked += write_out(out.corners, corners_written, corner_addr, flush);
+        blocked += write_out(out.corners, corners_written, job.corners, flush);
         return blocked;
     };
     // While a write waits for room in a full controller queue the pipeline stands still: a stall, to
@@ -390,41 +388,42 @@ void HarrisCore::sequencer() {
         wait(start_event_);
         HarrisRun record;
         record.start = sc_core::sc_time_stamp();
-        record.frame_addr = registers.value(FRAME_ADDR);
-        record.width = static_cast<int>(registers.value(FRAME_SIZE) & 0xffff);
-        record.height = static_cast<int>(registers.value(FRAME_SIZE) >> 16);
-        const std::uint32_t threshold = registers.value(THRESHOLD);
-        const std::uint32_t window = registers.value(NMS_WINDOW);
-        if (record.width < 1 || record.width > harris::kMaxFrameWidth || record.height < 1 ||
-            record.height > harris::kMaxFrameHeight) {
-            refuse(fmt::format("FRAME_SIZE {} x {} outside 1..{} x 1..{}", record.width, record.height,
+        Job job;
+        job.width = record.width = static_cast<int>(registers.value(FRAME_SIZE) & 0xffff);
+        job.height = record.height = static_cast<int>(registers.value(FRAME_SIZE) >> 16);
+        job.frame = record.frame_addr = registers.value(FRAME_ADDR);
+        job.store = registers.value(STORE_ADDR);
+        job.map = registers.value(MAP_ADDR);
+        job.corners = registers.value(CORNER_ADDR);
+        job.corner_max = registers.value(CORNER_MAX);
+        job.params.threshold = registers.value(THRESHOLD);
+        job.params.nms_window = static_cast<int>(registers.value(NMS_WINDOW));
+        if (job.width < 1 || job.width > harris::kMaxFrameWidth || job.height < 1 ||
+            job.height > harris::kMaxFrameHeight) {
+            refuse(fmt::format("FRAME_SIZE {} x {} outside 1..{} x 1..{}", job.width, job.height,
                                harris::kMaxFrameWidth, harris::kMaxFrameHeight));
             continue;
         }
-        if (window < harris::kMinNmsWindow || window > harris::kMaxNmsWindow) {
-            refuse(fmt::format("NMS_WINDOW {} outside {}..{}", window, harris::kMinNmsWindow, harris::kMaxNmsWindow));
+        try {
+            harris::validate(job.params);  // the reference's own ranges for THRESHOLD and NMS_WINDOW
+        } catch (const InputError& e) {
+            refuse(e.what());
             continue;
         }
-        if (threshold > harris::kMaxThreshold) {
-            refuse(fmt::format("THRESHOLD 0x{:08x} above 0x7fffffff (R is a signed 32-bit word)", threshold));
-            continue;
-        }
-        const std::uint64_t pixels = static_cast<std::uint64_t>(record.width) * static_cast<std::uint64_t>(record.height);
-        std::vector<Buffer> buffers = {{record.frame_addr, pixels * harris::kPixelBytes, "FRAME_ADDR"}};
-        if (!store_onchip_) buffers.push_back({registers.value(STORE_ADDR), pixels * harris::kStoreWordBytes, "STORE_ADDR"});
-        if (registers.value(MAP_ADDR)) buffers.push_back({registers.value(MAP_ADDR), pixels * harris::kMapWordBytes, "MAP_ADDR"});
-        if (registers.value(CORNER_MAX))
-            buffers.push_back({registers.value(CORNER_ADDR), std::uint64_t{registers.value(CORNER_MAX)} * harris::kCornerBytes,
-                               "CORNER_ADDR"});
+        const std::uint64_t pixels = static_cast<std::uint64_t>(job.width) * static_cast<std::uint64_t>(job.height);
+        std::vector<Buffer> buffers = {{job.frame, pixels * harris::kPixelBytes, "FRAME_ADDR"}};
+        if (!store_onchip_) buffers.push_back({job.store, pixels * harris::kStoreWordBytes, "STORE_ADDR"});
+        if (job.map) buffers.push_back({job.map, pixels * harris::kMapWordBytes, "MAP_ADDR"});
+        if (job.corner_max)
+            buffers.push_back({job.corners, std::uint64_t{job.corner_max} * harris::kCornerBytes, "CORNER_ADDR"});
         if (!check_buffers(buffers)) continue;
-        ++runs_started_;
         const auto host_start = std::chrono::steady_clock::now();
 
         if (store_onchip_) {
-            run_pass(harris::Pass::Fused, record.frame_addr, stage1_period_, record);
+            run_pass(harris::Pass::Fused, job.frame, stage1_period_, job, record);
         } else {
-            run_pass(harris::Pass::Stage1, record.frame_addr, stage1_period_, record);
-            if (!run_.stopped()) run_pass(harris::Pass::Stage2, registers.value(STORE_ADDR), stage2_period_, record);
+            run_pass(harris::Pass::Stage1, job.frame, stage1_period_, job, record);
+            if (!run_.stopped()) run_pass(harris::Pass::Stage2, job.store, stage2_period_, job, record);
         }
         host_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - host_start).count();
         if (run_.stopped()) continue;
@@ -432,7 +431,7 @@ void HarrisCore::sequencer() {
         registers.value(CORNER_COUNT) = static_cast<std::uint32_t>(record.corners);
         registers.value(CYCLES) = static_cast<std::uint32_t>(record.cycles);
         registers.value(STALL_CYCLES) = static_cast<std::uint32_t>(record.stall_cycles);
-        overflow_ = record.corners > registers.value(CORNER_MAX);
+        overflow_ = record.corners > job.corner_max;
         runs_.push_back(record);
         busy_ = false;
         done_ = true;

@@ -77,6 +77,14 @@ public:
 
 private:
     struct Buffer { std::uint64_t address; std::uint64_t bytes; const char* register_name; };
+    // The registers of one run, read once when it starts: a firmware write during the run does not
+    // change it (as on a core that latches its configuration at START).
+    struct Job {
+        int width = 0, height = 0;
+        harris::HarrisParams params;
+        std::uint64_t frame = 0, store = 0, map = 0, corners = 0;
+        std::uint32_t corner_max = 0;
+    };
     struct BurstWait { std::size_t end_byte; std::array<sc_core::sc_time, kDdr2WaitReasons> split; };
 
     void sequencer();     // SC_THREAD: runs the passes of each started frame
@@ -85,7 +93,8 @@ private:
     void status_write(std::uint32_t value);
     bool refuse(const std::string& why);  // bad register values: STATUS.ERROR, no run
     bool check_buffers(const std::vector<Buffer>& buffers);
-    void run_pass(harris::Pass pass, std::uint64_t input_addr, sc_core::sc_time period, HarrisRun& record);
+    void run_pass(harris::Pass pass, std::uint64_t input_addr, sc_core::sc_time period, const Job& job,
+                  HarrisRun& record);
     // Writes the whole bursts of `bytes` past `written` (all of it if `flush`); returns the time the
     // memory held the DMA up (a full write queue).
     sc_core::sc_time write_out(std::vector<std::uint8_t>& bytes, std::size_t& written, std::uint64_t base, bool flush);
@@ -116,7 +125,7 @@ private:
     bool reading_ = false;
 
     double host_seconds_ = 0;
-    std::uint64_t runs_started_ = 0, runs_refused_ = 0, bursts_read_ = 0, bursts_written_ = 0;
+    std::uint64_t runs_refused_ = 0, bursts_read_ = 0, bursts_written_ = 0;
 };
 
 }  // namespace rvp

@@ -13,6 +13,11 @@ void put32(std::vector<std::uint8_t>& out, std::uint32_t v) {
 }
 }  // namespace
 
+GradientProductSums read_store_word(const std::uint8_t* p) {
+    auto word16 = [p](int i) { return static_cast<std::int16_t>(p[2 * i] | p[2 * i + 1] << 8); };
+    return {word16(0), word16(1), word16(2)};
+}
+
 void PassOutputs::add_store_word(const GradientProductSums& sums) {
     put16(store, static_cast<std::uint32_t>(sums.gxx) & 0xffff);
     put16(store, static_cast<std::uint32_t>(sums.gyy) & 0xffff);

@@ -40,6 +40,10 @@ inline constexpr std::size_t kCornerBytes = 8;      // x: u16, y: u16, R: i32
 
 inline std::size_t input_word_bytes(Pass pass) { return pass == Pass::Stage2 ? kStoreWordBytes : kPixelBytes; }
 
+// One input word as the read DMA delivers it, in the layouts above.
+inline std::uint16_t read_pixel(const std::uint8_t* p) { return static_cast<std::uint16_t>(p[0] << 8 | p[1]); }
+GradientProductSums read_store_word(const std::uint8_t* p);
+
 // Output bytes an engine appends during a pass, in the layout they are written to DDR2.
 struct PassOutputs {
     std::vector<std::uint8_t> store;    // Stage1 only

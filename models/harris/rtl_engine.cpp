@@ -20,12 +20,7 @@ public:
     }
     bool next(std::uint64_t& word) override {
         const std::uint8_t* p = input_->data() + taken_ * input_word_bytes(pass_);
-        if (pass_ == Pass::Stage2) {
-            word = 0;
-            for (int i = 5; i >= 0; --i) word = word << 8 | p[i];  // little-endian 48-bit word
-        } else {
-            word = static_cast<std::uint64_t>(p[0]) << 8 | p[1];  // camera order: high byte first
-        }
+        word = pass_ == Pass::Stage2 ? pack_store_word(read_store_word(p)) : read_pixel(p);
         ++taken_;
         return true;
     }

@@ -33,15 +33,15 @@ public:
         if (setup.pass == Pass::Stage2) {
             store_.reset(w, h);
             for (std::size_t i = 0; i < pixels_; ++i) {
-                const std::uint8_t* p = input.data() + i * kStoreWordBytes;
-                store_.gxx[i] = static_cast<std::int16_t>(p[0] | p[1] << 8);
-                store_.gyy[i] = static_cast<std::int16_t>(p[2] | p[3] << 8);
-                store_.gxy[i] = static_cast<std::int16_t>(p[4] | p[5] << 8);
+                const GradientProductSums sums = read_store_word(input.data() + i * kStoreWordBytes);
+                store_.gxx[i] = static_cast<std::int16_t>(sums.gxx);
+                store_.gyy[i] = static_cast<std::int16_t>(sums.gyy);
+                store_.gxy[i] = static_cast<std::int16_t>(sums.gxy);
             }
         } else {
             Image555 frame(w, h);
             for (std::size_t i = 0; i < pixels_; ++i)
-                frame.pixels[i] = static_cast<std::uint16_t>(input[2 * i] << 8 | input[2 * i + 1]);
+                frame.pixels[i] = read_pixel(input.data() + i * kPixelBytes);
             run_stage1(frame, store_);
         }
         corners_.clear();

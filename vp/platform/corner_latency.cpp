@@ -13,24 +13,25 @@ double seconds(const sc_core::sc_time& t) { return t.to_seconds(); }
 
 // The stage columns, in order, with how to read each from a FrameLatency.
 struct Column {
-    const char* name;
+    const char* name;        // in report.json, with _s
+    const char* short_name;  // in the printed table
     sc_core::sc_time (*get)(const FrameLatency&);
 };
 const std::vector<Column>& columns() {
     static const std::vector<Column> list = {
-        {"readout", [](const FrameLatency& f) { return f.readout; }},
-        {"capture_writes", [](const FrameLatency& f) { return f.capture_writes; }},
-        {"core_start_wait", [](const FrameLatency& f) { return f.core_start_wait; }},
-        {"stage1", [](const FrameLatency& f) { return f.stage1; }},
-        {"intermediate_store", [](const FrameLatency& f) { return f.intermediate_store; }},
-        {"stage2", [](const FrameLatency& f) { return f.stage2; }},
-        {"nms", [](const FrameLatency& f) { return f.nms; }},
-        {"result_write", [](const FrameLatency& f) { return f.result_write; }},
-        {"ddr2_wait_arbitration", [](const FrameLatency& f) { return f.ddr2_wait[0]; }},
-        {"ddr2_wait_refresh", [](const FrameLatency& f) { return f.ddr2_wait[1]; }},
-        {"ddr2_wait_row_miss", [](const FrameLatency& f) { return f.ddr2_wait[2]; }},
-        {"ddr2_wait_access", [](const FrameLatency& f) { return f.ddr2_wait[3]; }},
-        {"interrupt_to_firmware", [](const FrameLatency& f) { return f.interrupt_to_firmware; }},
+        {"readout", "readout", [](const FrameLatency& f) { return f.readout; }},
+        {"capture_writes", "capture", [](const FrameLatency& f) { return f.capture_writes; }},
+        {"core_start_wait", "start", [](const FrameLatency& f) { return f.core_start_wait; }},
+        {"stage1", "stage1", [](const FrameLatency& f) { return f.stage1; }},
+        {"intermediate_store", "store", [](const FrameLatency& f) { return f.intermediate_store; }},
+        {"stage2", "stage2", [](const FrameLatency& f) { return f.stage2; }},
+        {"nms", "nms", [](const FrameLatency& f) { return f.nms; }},
+        {"result_write", "result", [](const FrameLatency& f) { return f.result_write; }},
+        {"ddr2_wait_arbitration", "d:arb", [](const FrameLatency& f) { return f.ddr2_wait[0]; }},
+        {"ddr2_wait_refresh", "d:ref", [](const FrameLatency& f) { return f.ddr2_wait[1]; }},
+        {"ddr2_wait_row_miss", "d:row", [](const FrameLatency& f) { return f.ddr2_wait[2]; }},
+        {"ddr2_wait_access", "d:acc", [](const FrameLatency& f) { return f.ddr2_wait[3]; }},
+        {"interrupt_to_firmware", "irq", [](const FrameLatency& f) { return f.interrupt_to_firmware; }},
     };
     return list;
 }
@@ -136,10 +137,8 @@ nlohmann::ordered_json CornerLatencyReport::to_json() const {
 std::string CornerLatencyReport::table() const {
     if (frames.empty()) return "";
     std::string out = "corner budget per frame (us):\n";
-    const char* short_names[] = {"readout", "capture", "start", "stage1", "store", "stage2", "nms",
-                                 "result", "d:arb", "d:ref", "d:row", "d:acc", "irq"};
     out += fmt::format("  {:<10} {:>5}", "camera", "frame");
-    for (const char* n : short_names) out += fmt::format(" {:>8}", n);
+    for (const Column& col : columns()) out += fmt::format(" {:>8}", col.short_name);
     out += fmt::format(" {:>9} {:>8} {:>6}\n", "total", "corners", "px/clk");
     for (const FrameLatency& f : frames) {
         out += fmt::format("  {:<10} {:>5}", f.camera, f.index);
