@@ -27,7 +27,8 @@ set(RVP_HARRIS_VERILOG
   verilog/harris_nms.v
   verilog/harris_window5.v
   verilog/harris_line_buffers.v
-  verilog/harris_stream_position.v)
+  verilog/harris_stream_position.v
+  verilog/harris_flag_delay.v)
 rvp_verilate(rvp_harris_verilated TOP harris_core SOURCES ${RVP_HARRIS_VERILOG})
 
 # The cycle formula alone (header only, no Verilator): for the TLM model of the core.

@@ -100,23 +100,16 @@ module harris_stage1_datapath (
         end
     endgenerate
 
-    // Flags ride along, packed 4 bits a stage: valid, first, last, interior.
-    reg [4*(DEPTH-1)-1:0] flags = {4*(DEPTH-1){1'b0}};
-    reg [2:0] out_flags = 3'd0;
-    wire [3:0] flags_out = flags[4*(DEPTH-2) +: 4];
-    always @(posedge clk) begin
-        if (rst || clear) begin
-            flags <= {4*(DEPTH-1){1'b0}};
-            out_flags <= 3'd0;
-        end else if (ce) begin
-            flags <= {flags[4*(DEPTH-2)-1:0], in_interior, in_last, in_first, in_valid};
-            out_flags <= flags_out[2:0];
-        end
-    end
+    // Flags ride along with the data.
+    wire interior;
+    wire [2:0] out_flags;
+    harris_flag_delay #(.DEPTH(DEPTH)) flag_delay (
+        .clk(clk), .rst(rst), .clear(clear), .ce(ce), .in_valid(in_valid), .in_first(in_first),
+        .in_last(in_last), .in_interior(in_interior), .interior(interior), .out_flags(out_flags));
     always @(posedge clk) begin
         if (ce) begin
             // SV13: the border rule; outside the interior the store holds 0.
-            store_word <= flags_out[3] ? {store_sum[2], store_sum[1], store_sum[0]} : 48'd0;
+            store_word <= interior ? {store_sum[2], store_sum[1], store_sum[0]} : 48'd0;
         end
     end
     assign out_valid = out_flags[0];

@@ -69,21 +69,13 @@ module harris_stage2_datapath (
         end
     end
 
-    // Flags ride along, packed 4 bits a stage: valid, first, last, interior.
-    reg [4*(DEPTH-1)-1:0] flags = {4*(DEPTH-1){1'b0}};
-    reg [2:0] out_flags = 3'd0;
-    wire [3:0] flags_out = flags[4*(DEPTH-2) +: 4];
-    always @(posedge clk) begin
-        if (rst || clear) begin
-            flags <= {4*(DEPTH-1){1'b0}};
-            out_flags <= 3'd0;
-        end else if (ce) begin
-            flags <= {flags[4*(DEPTH-2)-1:0], in_interior, in_last, in_first, in_valid};
-            out_flags <= flags_out[2:0];
-        end
-    end
+    // Flags ride along with the data.
+    wire interior;
+    wire [2:0] out_flags;
+    harris_flag_delay #(.DEPTH(DEPTH)) flag_delay (
+        .clk(clk), .rst(rst), .clear(clear), .ce(ce), .in_valid(in_valid), .in_first(in_first),
+        .in_last(in_last), .in_interior(in_interior), .interior(interior), .out_flags(out_flags));
 
-    wire interior = flags_out[3];
     wire above_threshold = !response_sv14[31] && (response_sv14 != 32'sd0) &&
                            ({1'b0, response_sv14[30:0]} > threshold);
     always @(posedge clk) begin
