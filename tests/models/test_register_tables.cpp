@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "clint/clint.h"
+#include "ekf/ekf_engine_device.h"
 #include "harris/harris_core.h"
 #include "plic/plic.h"
 #include "simctl/simctl.h"
@@ -55,3 +56,4 @@ TEST(RegisterTables, ClintReadmeMatches) { expect_matches("clint", Clint::regist
 TEST(RegisterTables, PlicReadmeMatches) { expect_matches("plic", Plic::register_table()); }
 TEST(RegisterTables, SimctlReadmeMatches) { expect_matches("simctl", SimCtl::register_table()); }
 TEST(RegisterTables, HarrisReadmeMatches) { expect_matches("harris", HarrisCore::register_table()); }
+TEST(RegisterTables, EkfReadmeMatches) { expect_matches("ekf", EkfEngine::register_table()); }

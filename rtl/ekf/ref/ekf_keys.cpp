@@ -39,6 +39,13 @@ rvp::config::ModelSpec ekf_config_spec() {
          "left camera centre to the left of the robot centre (mm)"},
         {"camera_height_mm", Kind::Real, "0", "-1e5", "1e5", {},
          "camera centre above the map z = 0 plane (mm); 0 measures heights from the camera"},
+        // How the SoC's EKF engine is simulated and where its state lives (robot-vp run; replay uses
+        // only the filter keys above).
+        {"model", Kind::Choice, "rtl", "", "", {"rtl", "tlm"},
+         "rtl: the Verilated engine; tlm: its C++ model (same arithmetic) with the RTL's cycle formula"},
+        {"sigma", Kind::Choice, "bram", "", "", {"bram", "ddr2"},
+         "where mean and Sigma live: the engine's on-chip store, or DDR2 (its traffic then competes in the arbiter)"},
+        {"clock", Kind::Frequency, "100MHz", "1MHz", "1GHz", {}, "EKF engine clock (the ML501's system clock)"},
     };
     return spec;
 }

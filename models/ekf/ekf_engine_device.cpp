@@ -1,0 +1,330 @@
+#include "ekf/ekf_engine_device.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+
+#include <fmt/core.h>
+
+#include "common/input_error.h"
+#include "common/log.h"
+
+namespace rvp {
+
+namespace {
+#define RVP_REGS_FILE "ekf/ekf_regs.def"
+#include "common/register_fields.inc"
+#undef RVP_REGS_FILE
+
+constexpr const char* kOpNames[] = {"predict", "add_landmark", "update"};
+constexpr std::uint64_t kRamb36Bits = 32768;  // data bits of one Virtex-5 RAMB36 (1K x 32)
+
+std::uint64_t store_bytes(std::uint32_t capacity) { return 4ull * ekf::store_words(capacity); }
+std::uint32_t capacity_for(std::uint32_t landmarks) { return 3 + 3 * landmarks; }
+bool inside(std::uint64_t address, std::uint64_t bytes, std::uint64_t base, std::uint64_t size) {
+    return address >= base && address - base <= size && bytes <= size - (address - base);
+}
+}  // namespace
+
+nlohmann::ordered_json EkfOperation::to_json() const {
+    return {{"op", op < 3 ? kOpNames[op] : "?"}, {"n", n},         {"slot", slot},
+            {"start_s", start.to_seconds()},     {"done_s", done.to_seconds()},
+            {"cycles", cycles},                  {"stall_cycles", stall_cycles}};
+}
+
+const std::vector<RegisterSpec>& EkfEngine::register_table() {
+#define RVP_REGS_FILE "ekf/ekf_regs.def"
+    static const std::vector<RegisterSpec> table = {
+#include "common/register_specs.inc"
+    };
+#undef RVP_REGS_FILE
+    return table;
+}
+
+EkfEngine::EkfEngine(sc_core::sc_module_name name, const config::Section& cfg, RunControl& run,
+                     std::uint64_t ddr2_base, std::uint64_t ddr2_size, std::uint64_t dma_base, std::uint64_t bram_base,
+                     std::uint64_t bram_size)
+    : RegisterDevice(name),
+      dma("dma"),
+      bram("bram"),
+      run_(run),
+      engine_kind_(cfg.string("model")),
+      sigma_in_bram_(cfg.string("sigma") == "bram"),
+      max_landmarks_(static_cast<std::uint32_t>(cfg.integer("max_landmarks"))),
+      period_(1.0 / cfg.frequency_hz("clock"), sc_core::SC_SEC),
+      ddr2_base_(ddr2_base),
+      ddr2_size_(ddr2_size),
+      bram_base_(bram_base),
+      bram_words_(static_cast<std::size_t>(bram_size / 4), 0) {
+    const std::uint32_t capacity = capacity_for(max_landmarks_);
+    if (sigma_in_bram_ && store_bytes(capacity) > bram_size) {
+        std::uint32_t fits = 0;
+        while (store_bytes(capacity_for(fits + 1)) <= bram_size) ++fits;
+        throw InputError(fmt::format(
+            "{}: ekf.max_landmarks = {} with ekf.sigma = bram ({}) needs a state store of {} bytes ({} rows: "
+            "the mean and the packed upper triangle of Sigma), but the on-chip window EKF_BRAM holds {} bytes; "
+            "the largest ekf.max_landmarks that fits is {}, or set ekf.sigma = ddr2",
+            cfg.origin("max_landmarks").where(), max_landmarks_, cfg.origin("sigma").where(), store_bytes(capacity),
+            capacity, bram_size, fits));
+    }
+
+    link_.socket = &dma;
+    link_.dma_base = dma_base;
+    link_.run = &run_;
+    link_.owner = this->name();
+    if (sigma_in_bram_) {
+        port_ = std::make_unique<ekf::BramStorePort>(bram_words_);
+        backend_ = engine_kind_ == "tlm" ? ekf::make_tlm_bram_backend(bram_words_, run_)
+                                         : ekf::make_rtl_backend(*port_, run_);
+    } else {
+        auto ddr2_port = std::make_unique<ekf::Ddr2StorePort>(link_, basename());
+        backend_ = engine_kind_ == "tlm" ? ekf::make_tlm_ddr2_backend(*ddr2_port, link_, run_)
+                                         : ekf::make_rtl_backend(*ddr2_port, run_);
+        port_ = std::move(ddr2_port);
+    }
+
+    for (const RegisterSpec& spec : register_table()) {
+        const std::string reg = spec.name;
+        if (reg == "CTRL")
+            registers.add(spec, [this] { return irq_enable_ ? CTRL_IRQ_ENABLE : 0u; },
+                          [this](std::uint32_t v) { control_write(v); });
+        else if (reg == "STATUS")
+            registers.add(spec,
+                          [this] {
+                              return (busy_ ? STATUS_BUSY : 0u) | (done_ ? STATUS_DONE : 0u) |
+                                     (error_ ? STATUS_ERROR : 0u);
+                          },
+                          [this](std::uint32_t v) { status_write(v); });
+        else
+            registers.add(spec);
+    }
+    // The firmware finds the scenario's store layout until it writes its own.
+    registers.value(CAPACITY) = capacity;
+
+    bram.register_b_transport(this, &EkfEngine::bram_b_transport);
+    bram.register_get_direct_mem_ptr(this, &EkfEngine::bram_get_dmi);
+    bram.register_transport_dbg(this, &EkfEngine::bram_debug);
+    SC_THREAD(sequencer);
+}
+
+EkfEngine::~EkfEngine() = default;
+
+// --- registers -------------------------------------------------------------------------------------
+
+void EkfEngine::control_write(std::uint32_t value) {
+    irq_enable_ = (value & CTRL_IRQ_ENABLE) != 0;
+    update_irq();
+    if (!(value & CTRL_START)) return;
+    if (busy_) {
+        log::warning(name(), "CTRL.START written while an operation is in progress: ignored");
+        return;
+    }
+    busy_ = true;
+    done_ = error_ = false;
+    update_irq();
+    // The operation starts at the CPU's local time of the write, which may be ahead of SystemC time.
+    start_event_.notify(access_time() - sc_core::sc_time_stamp());
+}
+
+void EkfEngine::status_write(std::uint32_t value) {
+    if (value & STATUS_DONE) done_ = false;
+    if (value & STATUS_ERROR) error_ = false;
+    update_irq();
+}
+
+void EkfEngine::update_irq() {
+    if (irq) irq(irq_enable_ && (done_ || error_));
+}
+
+void EkfEngine::refuse(const std::string& why) {
+    log::warning(name(), "operation refused: " + why);
+    ++refused_;
+    busy_ = false;
+    error_ = true;
+    update_irq();
+}
+
+ekf::EngineCommand EkfEngine::latch_command() {
+    ekf::EngineCommand cmd;
+    cmd.op = static_cast<ekf::EngineOp>(registers.value(OP));
+    cmd.capacity = registers.value(CAPACITY);
+    cmd.size = registers.value(SIZE);
+    cmd.slot = registers.value(SLOT);
+    for (std::uint32_t r = 0; r < 3; ++r) {
+        for (std::uint32_t c = 0; c < 6; ++c) cmd.m[r][c] = registers.value(M00 + 4 * (6 * r + c));
+        for (std::uint32_t c = 0; c < 3; ++c) cmd.psi_inv[r][c] = registers.value(PSI_INV00 + 4 * (3 * r + c));
+        cmd.nu[r] = registers.value(NU0 + 4 * r);
+    }
+    return cmd;
+}
+
+// --- operations ------------------------------------------------------------------------------------
+
+void EkfEngine::sequencer() {
+    while (true) {
+        wait(start_event_);
+        // Registers are read once, at START: writes during the operation apply to the next one.
+        const ekf::EngineCommand cmd = latch_command();
+        const std::uint32_t state_addr = registers.value(STATE_ADDR);
+        if (const std::string why = ekf::refusal(cmd); !why.empty()) {
+            refuse(why);
+            continue;
+        }
+        const std::uint64_t bytes = store_bytes(cmd.capacity);
+        const bool placed = state_addr % 4 == 0 && (sigma_in_bram_ ? inside(state_addr, bytes, bram_base_, bram_words_.size() * 4ull)
+                                                                   : inside(state_addr, bytes, ddr2_base_, ddr2_size_));
+        if (!placed) {
+            registers.value(ERROR_ADDR) = state_addr;
+            refuse(fmt::format("STATE_ADDR 0x{:08x} with CAPACITY {} ({} bytes) is {}outside {} [0x{:08x}, 0x{:08x}) "
+                               "(ekf.sigma = {})",
+                               state_addr, cmd.capacity, bytes, state_addr % 4 ? "not 4-byte aligned or " : "",
+                               sigma_in_bram_ ? "EKF_BRAM" : "DDR2", sigma_in_bram_ ? bram_base_ : ddr2_base_,
+                               sigma_in_bram_ ? bram_base_ + bram_words_.size() * 4ull : ddr2_base_ + ddr2_size_,
+                               sigma_in_bram_ ? "bram" : "ddr2"));
+            continue;
+        }
+        EkfOperation record;
+        record.op = static_cast<std::uint32_t>(cmd.op);
+        record.n = cmd.size;
+        record.slot = cmd.slot;
+        record.start = sc_core::sc_time_stamp();
+        const auto host_start = std::chrono::steady_clock::now();
+        // BRAM: the port addresses the window by byte offset; DDR2: CPU-view addresses.
+        const std::uint64_t store_address = sigma_in_bram_ ? state_addr - bram_base_ : state_addr;
+        const ekf::EkfBackend::Outcome outcome = backend_->run(cmd, store_address, period_);
+        host_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - host_start).count();
+        if (run_.stopped()) continue;
+        record.done = sc_core::sc_time_stamp();
+        record.cycles = outcome.cycles;
+        record.stall_cycles = outcome.stall_cycles;
+        registers.value(CYCLES) = static_cast<std::uint32_t>(std::min<std::uint64_t>(outcome.cycles, 0xffffffffu));
+        registers.value(STALL_CYCLES) =
+            static_cast<std::uint32_t>(std::min<std::uint64_t>(outcome.stall_cycles, 0xffffffffu));
+        operations_.push_back(record);
+        busy_ = false;
+        done_ = true;
+        update_irq();
+    }
+}
+
+// --- EKF_BRAM window -------------------------------------------------------------------------------
+
+void EkfEngine::bram_b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time&) {
+    const std::uint64_t address = trans.get_address();
+    const unsigned length = trans.get_data_length();
+    const std::uint64_t size = bram_size();
+    if (length == 0 || address >= size || length > size - address || !(trans.is_read() || trans.is_write())) {
+        trans.set_response_status(length == 0 || address >= size || length > size - address
+                                      ? tlm::TLM_ADDRESS_ERROR_RESPONSE
+                                      : tlm::TLM_COMMAND_ERROR_RESPONSE);
+        return;
+    }
+    std::uint8_t* mem = bram_data() + address;
+    std::uint8_t* data = trans.get_data_ptr();
+    const unsigned char* enable = trans.get_byte_enable_ptr();
+    const unsigned enable_length = trans.get_byte_enable_length();
+    for (unsigned i = 0; enable && i < length; ++i) {
+        if (enable[i % enable_length] != TLM_BYTE_ENABLED) continue;
+        if (trans.is_read()) data[i] = mem[i];
+        else mem[i] = data[i];
+    }
+    if (!enable) {
+        if (trans.is_read()) std::memcpy(data, mem, length);
+        else std::memcpy(mem, data, length);
+    }
+    // Block RAM on the CPU's side answers with zero wait states, like the CPU's own BRAM.
+    trans.set_dmi_allowed(true);
+    trans.set_response_status(tlm::TLM_OK_RESPONSE);
+}
+
+bool EkfEngine::bram_get_dmi(tlm::tlm_generic_payload&, tlm::tlm_dmi& dmi) {
+    dmi.set_dmi_ptr(bram_data());
+    dmi.set_start_address(0);
+    dmi.set_end_address(bram_size() - 1);
+    dmi.set_granted_access(tlm::tlm_dmi::DMI_ACCESS_READ_WRITE);
+    dmi.set_read_latency(sc_core::SC_ZERO_TIME);
+    dmi.set_write_latency(sc_core::SC_ZERO_TIME);
+    return true;
+}
+
+unsigned EkfEngine::bram_debug(tlm::tlm_generic_payload& trans) {
+    const std::uint64_t address = trans.get_address();
+    if (address >= bram_size()) return 0;
+    const auto length = static_cast<unsigned>(std::min<std::uint64_t>(trans.get_data_length(), bram_size() - address));
+    if (trans.is_read()) std::memcpy(trans.get_data_ptr(), bram_data() + address, length);
+    else if (trans.is_write()) std::memcpy(bram_data() + address, trans.get_data_ptr(), length);
+    return length;
+}
+
+// --- metrics ---------------------------------------------------------------------------------------
+
+nlohmann::ordered_json EkfEngine::host_metrics() const {
+    std::uint64_t cycles = 0;
+    for (const EkfOperation& o : operations_) cycles += o.cycles;
+    return {{"wall_s", host_seconds_},
+            {"cycles", cycles},
+            {"cycles_per_s", host_seconds_ > 0 ? static_cast<double>(cycles) / host_seconds_ : 0.0}};
+}
+
+nlohmann::ordered_json EkfEngine::metrics() const {
+    struct SizeStats { std::uint64_t operations = 0, cycles = 0, min = ~0ull, max = 0; };
+    struct OpStats {
+        std::uint64_t operations = 0, cycles = 0, stall_cycles = 0;
+        sc_core::sc_time time;
+        std::map<std::uint32_t, SizeStats> by_size;
+    };
+    OpStats per_op[3];
+    sc_core::sc_time busy;
+    for (const EkfOperation& o : operations_) {
+        OpStats& s = per_op[o.op];
+        ++s.operations;
+        s.cycles += o.cycles;
+        s.stall_cycles += o.stall_cycles;
+        s.time += o.done - o.start;
+        busy += o.done - o.start;
+        SizeStats& z = s.by_size[o.n];
+        ++z.operations;
+        z.cycles += o.cycles;
+        z.min = std::min(z.min, o.cycles);
+        z.max = std::max(z.max, o.cycles);
+    }
+    nlohmann::ordered_json ops, by_size;
+    for (std::size_t i = 0; i < 3; ++i) {
+        const OpStats& s = per_op[i];
+        ops[kOpNames[i]] = {{"operations", s.operations},
+                            {"cycles", s.cycles},
+                            {"stall_cycles", s.stall_cycles},
+                            {"time_s", s.time.to_seconds()}};
+        nlohmann::ordered_json table = nlohmann::ordered_json::array();
+        for (const auto& [n, z] : s.by_size)
+            table.push_back({{"n", n},
+                             {"operations", z.operations},
+                             {"cycles_mean", static_cast<double>(z.cycles) / static_cast<double>(z.operations)},
+                             {"cycles_min", z.min},
+                             {"cycles_max", z.max}});
+        by_size[kOpNames[i]] = table;
+    }
+    const std::uint32_t capacity = capacity_for(max_landmarks_);
+    nlohmann::ordered_json out = {{"model", engine_kind_},
+                                  {"engine", backend_->name()},
+                                  {"sigma", sigma_in_bram_ ? "bram" : "ddr2"},
+                                  {"clock_hz", 1.0 / period_.to_seconds()},
+                                  {"max_landmarks", max_landmarks_},
+                                  {"store_bytes", store_bytes(capacity)},
+                                  {"operations", operations_.size()},
+                                  {"operations_refused", refused_},
+                                  {"per_op", ops},
+                                  {"busy_s", busy.to_seconds()},
+                                  {"cycles_by_size", by_size},
+                                  {"forwarded_reads", port_->forwarded_reads}};
+    if (sigma_in_bram_) {
+        out["ramb36_needed"] = (store_bytes(capacity) * 8 + kRamb36Bits - 1) / kRamb36Bits;
+    } else {
+        out["lines_read"] = link_.lines_read;
+        out["bursts_written"] = link_.bursts_written;
+        out["out_of_order_reads"] = static_cast<const ekf::Ddr2StorePort&>(*port_).out_of_order_reads;
+    }
+    return out;
+}
+
+}  // namespace rvp

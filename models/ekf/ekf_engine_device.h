@@ -1,0 +1,105 @@
+// The EKF engine as the SoC sees it: registers for the firmware, the on-chip state store (EKF_BRAM,
+// a memory window for the CPU), a DMA initiator for a store in DDR2, and a done interrupt. Inside, an
+// engine backend (the Verilated RTL, or the C++ model of its arithmetic with its cycle formula) runs
+// one operation (PREDICT, ADD_LANDMARK, UPDATE: rtl/ekf/engine/ekf_engine.h) per START.
+//
+// SystemC time advances once per batch of engine clocks (at most 512); the store's placement
+// (ekf.sigma) changes only the time an operation takes, never its results.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+#include <tlm_utils/simple_target_socket.h>
+
+#include "common/register_device.h"
+#include "common/run_control.h"
+#include "ekf/ekf_backends.h"
+#include "ekf/ekf_store_port.h"
+#include "ekf/engine/ekf_engine.h"
+#include "vp/config/config.h"
+
+namespace rvp {
+
+struct EkfOperation {
+    std::uint32_t op = 0, n = 0, slot = 0;
+    sc_core::sc_time start;          // firmware wrote CTRL.START
+    sc_core::sc_time done;           // last write in the store, interrupt raised
+    std::uint64_t cycles = 0;        // engine clocks, stalls included (the CYCLES register)
+    std::uint64_t stall_cycles = 0;  // clocks the engine waited for its store
+    nlohmann::ordered_json to_json() const;
+};
+
+class EkfEngine : public RegisterDevice {
+public:
+    static const std::vector<RegisterSpec>& register_table();
+#define RVP_REGS_FILE "ekf/ekf_regs.def"
+#include "common/register_offsets.inc"
+#undef RVP_REGS_FILE
+
+    // The store in DDR2 (ekf.sigma = ddr2): bound to a DDR2 port (offsets: dma_base is subtracted
+    // from CPU-view addresses) or to the bus.
+    tlm_utils::simple_initiator_socket<EkfEngine> dma;
+    // EKF_BRAM: the on-chip store as the CPU sees it (offsets into the window; DMI and debug access).
+    tlm_utils::simple_target_socket<EkfEngine> bram;
+
+    SC_HAS_PROCESS(EkfEngine);
+    // `cfg` is model "ekf". [ddr2_base, +ddr2_size) is the DDR2 window a DDR2 store must lie in;
+    // [bram_base, +bram_size) is EKF_BRAM's window (CPU view). Throws InputError when a store of
+    // 3 + 3 * ekf.max_landmarks rows does not fit the window with ekf.sigma = bram.
+    EkfEngine(sc_core::sc_module_name name, const config::Section& cfg, RunControl& run, std::uint64_t ddr2_base,
+              std::uint64_t ddr2_size, std::uint64_t dma_base, std::uint64_t bram_base, std::uint64_t bram_size);
+    ~EkfEngine() override;
+
+    std::function<void(bool)> irq;  // level, to the interrupt controller
+
+    std::uint8_t* bram_data() { return reinterpret_cast<std::uint8_t*>(bram_words_.data()); }
+    std::uint64_t bram_size() const { return 4ull * bram_words_.size(); }
+    bool sigma_in_bram() const { return sigma_in_bram_; }
+
+    const std::vector<EkfOperation>& operations() const { return operations_; }
+    nlohmann::ordered_json metrics() const;
+    // Speed report only: wall time spent from START to DONE (which includes whatever else the VP
+    // simulated meanwhile) and the engine clocks run in it.
+    nlohmann::ordered_json host_metrics() const;
+
+private:
+    void sequencer();  // SC_THREAD: one operation per START
+    void control_write(std::uint32_t value);
+    void status_write(std::uint32_t value);
+    void refuse(const std::string& why);
+    void update_irq();
+    ekf::EngineCommand latch_command();
+
+    void bram_b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);
+    bool bram_get_dmi(tlm::tlm_generic_payload& trans, tlm::tlm_dmi& dmi);
+    unsigned bram_debug(tlm::tlm_generic_payload& trans);
+
+    RunControl& run_;
+    std::string engine_kind_;
+    bool sigma_in_bram_;
+    std::uint32_t max_landmarks_;
+    sc_core::sc_time period_;
+    std::uint64_t ddr2_base_, ddr2_size_, bram_base_;
+    std::vector<std::uint32_t> bram_words_;  // little-endian host: byte view = the CPU's view
+
+    ekf::DmaLink link_;
+    std::unique_ptr<ekf::StorePort> port_;
+    std::unique_ptr<ekf::EkfBackend> backend_;
+
+    bool busy_ = false, done_ = false, error_ = false, irq_enable_ = false;
+    sc_core::sc_event start_event_;
+    std::vector<EkfOperation> operations_;
+    std::uint64_t refused_ = 0;
+    double host_seconds_ = 0;
+};
+
+}  // namespace rvp

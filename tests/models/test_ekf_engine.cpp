@@ -1,0 +1,345 @@
+// The EKF engine device: each operation through its registers, with both engines (Verilated RTL and
+// the C++ model) and both store placements (EKF_BRAM and DDR2 behind the real DDR2 model), against
+// execute() on a copy of the store; timing (ideal cycles in BRAM, stalls in DDR2), the interrupt, the
+// refusals and the configuration error of a store that does not fit.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "bus_probe.h"
+#include "common/input_error.h"
+#include "common/run_control.h"
+#include "ddr2/ddr2.h"
+#include "ekf/ekf_engine_device.h"
+#include "ekf/engine/ekf_engine.h"
+#include "ekf/ref/ekf_keys.h"
+#include "vp/config/config.h"
+
+using namespace rvp;
+using ekf::EngineCommand;
+using ekf::EngineOp;
+
+namespace {
+
+constexpr std::uint64_t kDdr2Base = 0x80000000;
+constexpr std::uint64_t kBramBase = 0x41000000, kBramSize = 0x40000;
+constexpr std::uint32_t kDdr2Store = 0x80123440;  // not line-aligned: the first and last lines are partial
+constexpr std::uint32_t kBramStore = kBramBase + 0x100;
+constexpr std::uint32_t kLandmarks = 12;  // CAPACITY 39; SIZE up to 39 keeps the RTL runs short
+constexpr std::uint32_t kCapacity = 3 + 3 * kLandmarks;
+using Keys = std::vector<std::pair<std::string, std::string>>;
+
+config::Registry registry() {
+    config::Registry r;
+    r.add(ekf::ekf_config_spec());
+    r.add(Ddr2::config_spec());
+    return r;
+}
+
+std::uint32_t bits(float f) {
+    std::uint32_t b;
+    std::memcpy(&b, &f, 4);
+    return b;
+}
+
+// One engine with its own DDR2, a probe on its registers and one on its EKF_BRAM window (the CPU).
+struct Bench {
+    config::Registry reg = registry();
+    config::Settings settings{reg};
+    RunControl run;
+    std::unique_ptr<Ddr2> ddr2;
+    std::unique_ptr<EkfEngine> engine;
+    test::BusProbe probe, cpu;
+    bool irq = false;
+    std::uint32_t store_addr;
+
+    Bench(const std::string& name, const Keys& ekf_keys, const Keys& ddr2_keys = {})
+        : probe((name + "_probe").c_str()), cpu((name + "_cpu").c_str()) {
+        settings.set("ekf", "max_landmarks", std::to_string(kLandmarks), config::Origin{"test", 0, 0});
+        for (const auto& [k, v] : ekf_keys) settings.set("ekf", k, v, config::Origin{"test", 0, 0});
+        for (const auto& [k, v] : ddr2_keys) settings.set("ddr2", k, v, config::Origin{"test", 0, 0});
+        ddr2 = std::make_unique<Ddr2>((name + "_ddr2").c_str(), settings.section("ddr2"));
+        engine = std::make_unique<EkfEngine>(name.c_str(), settings.section("ekf"), run, kDdr2Base, Ddr2::capacity,
+                                             kDdr2Base, kBramBase, kBramSize);
+        engine->dma.bind(ddr2->socket);
+        probe.socket.bind(engine->socket);
+        cpu.socket.bind(engine->bram);
+        engine->irq = [this](bool level) { irq = level; };
+        store_addr = engine->sigma_in_bram() ? kBramStore : kDdr2Store;
+    }
+
+    std::uint8_t* store_bytes() {
+        return engine->sigma_in_bram() ? engine->bram_data() + (store_addr - kBramBase)
+                                       : ddr2->data() + (store_addr - kDdr2Base);
+    }
+    std::vector<std::uint32_t> store() {
+        std::vector<std::uint32_t> words(ekf::store_words(kCapacity));
+        std::memcpy(words.data(), store_bytes(), 4 * words.size());
+        return words;
+    }
+    void load(const std::vector<std::uint32_t>& words) { std::memcpy(store_bytes(), words.data(), 4 * words.size()); }
+
+    void start(const EngineCommand& cmd, std::uint32_t addr) {
+        probe.write32(EkfEngine::OP, static_cast<std::uint32_t>(cmd.op));
+        probe.write32(EkfEngine::STATE_ADDR, addr);
+        probe.write32(EkfEngine::CAPACITY, cmd.capacity);
+        probe.write32(EkfEngine::SIZE, cmd.size);
+        probe.write32(EkfEngine::SLOT, cmd.slot);
+        for (std::uint32_t r = 0; r < 3; ++r) {
+            for (std::uint32_t c = 0; c < 6; ++c) probe.write32(EkfEngine::M00 + 4 * (6 * r + c), cmd.m[r][c]);
+            for (std::uint32_t c = 0; c < 3; ++c)
+                probe.write32(EkfEngine::PSI_INV00 + 4 * (3 * r + c), cmd.psi_inv[r][c]);
+            probe.write32(EkfEngine::NU0 + 4 * r, cmd.nu[r]);
+        }
+        probe.write32(EkfEngine::CTRL, 3);  // START | IRQ_ENABLE
+    }
+    std::uint32_t status() { return probe.read32(EkfEngine::STATUS); }
+};
+
+// Simulates until every bench's operation has ended (STATUS.BUSY low), at most `limit`.
+void run_until_idle(std::vector<Bench*> benches, sc_core::sc_time limit = sc_core::sc_time(50, sc_core::SC_MS)) {
+    const sc_core::sc_time end = sc_core::sc_time_stamp() + limit;
+    while (sc_core::sc_time_stamp() < end) {
+        sc_core::sc_start(sc_core::sc_time(2, sc_core::SC_US));
+        bool idle = true;
+        for (Bench* b : benches) idle = idle && (b->run.stopped() || !(b->status() & 1u));
+        if (idle) return;
+    }
+    ADD_FAILURE() << "an operation did not end within " << limit;
+}
+
+std::vector<std::uint32_t> random_store(std::mt19937& rng) {
+    std::uniform_real_distribution<float> value(-2.0f, 2.0f);
+    std::vector<std::uint32_t> words(ekf::store_words(kCapacity));
+    for (auto& w : words) w = bits(value(rng));
+    return words;
+}
+
+EngineCommand random_command(std::mt19937& rng, EngineOp op, std::uint32_t size, std::uint32_t slot) {
+    std::uniform_real_distribution<float> value(-1.5f, 1.5f);
+    EngineCommand cmd;
+    cmd.op = op;
+    cmd.capacity = kCapacity;
+    cmd.size = size;
+    cmd.slot = slot;
+    for (auto& row : cmd.m)
+        for (auto& x : row) x = bits(value(rng));
+    for (auto& row : cmd.psi_inv)
+        for (auto& x : row) x = bits(value(rng));
+    for (auto& x : cmd.nu) x = bits(value(rng));
+    return cmd;
+}
+
+// PREDICT, ADD_LANDMARK (rows 36..38), UPDATE of the new landmark, UPDATE of slot 0.
+std::vector<EngineCommand> operation_sequence(std::mt19937& rng) {
+    const std::uint32_t n = kCapacity - 3;
+    return {random_command(rng, EngineOp::Predict, n, 0), random_command(rng, EngineOp::AddLandmark, n, 0),
+            random_command(rng, EngineOp::Update, n + 3, kLandmarks - 1),
+            random_command(rng, EngineOp::Update, n + 3, 0)};
+}
+
+// Runs the sequence on every bench at once (same store, same commands) and checks each result
+// against execute() on a copy; returns the CYCLES and STALL_CYCLES per bench and operation.
+struct Timing { std::vector<std::uint32_t> cycles, stalls; };
+std::vector<Timing> run_sequence(std::vector<Bench*> benches) {
+    std::mt19937 rng(5);
+    std::vector<std::uint32_t> expected = random_store(rng);
+    for (Bench* b : benches) b->load(expected);
+    sc_core::sc_start(sc_core::SC_ZERO_TIME);
+    std::vector<Timing> timing(benches.size());
+    for (const EngineCommand& cmd : operation_sequence(rng)) {
+        for (Bench* b : benches) b->start(cmd, b->store_addr);
+        run_until_idle(benches);
+        ekf::execute(cmd, expected.data());
+        for (std::size_t i = 0; i < benches.size(); ++i) {
+            Bench& b = *benches[i];
+            EXPECT_FALSE(b.run.stopped()) << b.run.message();
+            EXPECT_EQ(b.status() & 7u, 2u) << b.engine->name() << " op " << static_cast<int>(cmd.op);  // DONE only
+            EXPECT_TRUE(b.irq);
+            b.probe.write32(EkfEngine::STATUS, 2);  // W1C DONE
+            EXPECT_FALSE(b.irq);
+            EXPECT_EQ(b.status() & 7u, 0u);
+            const std::vector<std::uint32_t> got = b.store();
+            std::size_t differing = 0;
+            for (std::size_t w = 0; w < got.size(); ++w) differing += got[w] != expected[w];
+            EXPECT_EQ(differing, 0u) << b.engine->name() << ": store words differ from execute() after op "
+                                     << static_cast<int>(cmd.op);
+            timing[i].cycles.push_back(b.probe.read32(EkfEngine::CYCLES));
+            timing[i].stalls.push_back(b.probe.read32(EkfEngine::STALL_CYCLES));
+        }
+    }
+    return timing;
+}
+
+}  // namespace
+
+// In the block RAM both engines give execute()'s store bit for bit and the same clock count, which
+// is ideal_cycles(): the C++ model is the RTL's timing, exactly.
+TEST(EkfEngine, BramRtlAndTlmMatchExecuteAndIdealCycles) {
+    Bench rtl("ekf_rtl", {{"model", "rtl"}, {"sigma", "bram"}});
+    Bench tlm("ekf_tlm", {{"model", "tlm"}, {"sigma", "bram"}});
+    const std::vector<Timing> t = run_sequence({&rtl, &tlm});
+    if (HasFailure()) return;
+    std::mt19937 rng(5);
+    random_store(rng);
+    const std::vector<EngineCommand> ops = operation_sequence(rng);
+    for (std::size_t k = 0; k < ops.size(); ++k) {
+        const std::uint64_t ideal = ekf::ideal_cycles(ops[k]);
+        EXPECT_GT(ideal, 0u);
+        EXPECT_EQ(t[0].cycles[k], ideal) << "rtl, op " << k;
+        EXPECT_EQ(t[1].cycles[k], ideal) << "tlm, op " << k;
+        EXPECT_EQ(t[0].stalls[k], 0u);
+        EXPECT_EQ(t[1].stalls[k], 0u);
+        const EkfOperation& r = rtl.engine->operations()[k];
+        EXPECT_EQ(r.done - r.start, sc_core::sc_time(10, sc_core::SC_NS) * static_cast<double>(ideal));  // 100 MHz
+    }
+    const auto m = rtl.engine->metrics();
+    EXPECT_EQ(m["per_op"]["update"]["operations"], 2u);
+    EXPECT_EQ(m["cycles_by_size"]["update"][0]["n"], kCapacity);
+    EXPECT_EQ(m["forwarded_reads"], 0u);
+}
+
+// A store in DDR2 (the timed controller) gives the same results; the engine now waits for its
+// lines (STALL_CYCLES > 0, CYCLES = the ideal clocks + at least the stalls).
+TEST(EkfEngine, Ddr2StoreGivesSameResultsWithStalls) {
+    Bench rtl("ekf_rtl", {{"model", "rtl"}, {"sigma", "ddr2"}}, {{"model", "timed"}});
+    Bench tlm("ekf_tlm", {{"model", "tlm"}, {"sigma", "ddr2"}}, {{"model", "timed"}});
+    const std::vector<Timing> t = run_sequence({&rtl, &tlm});
+    if (HasFailure()) return;
+    std::mt19937 rng(5);
+    random_store(rng);
+    const std::vector<EngineCommand> ops = operation_sequence(rng);
+    for (std::size_t k = 0; k < ops.size(); ++k) {
+        const std::uint64_t ideal = ekf::ideal_cycles(ops[k]);
+        // Both wait at least for each operation's first line; the C++ model overlaps compute and
+        // memory perfectly, so it is a lower bound of the RTL's time.
+        for (int e = 0; e < 2; ++e) {
+            EXPECT_GT(t[e].stalls[k], 0u) << (e ? "tlm" : "rtl") << ", op " << k;
+            EXPECT_EQ(t[e].cycles[k], ideal + t[e].stalls[k]) << (e ? "tlm" : "rtl") << ", op " << k;
+        }
+        EXPECT_LE(t[1].cycles[k], t[0].cycles[k]) << "op " << k;
+    }
+    const auto m = rtl.engine->metrics();
+    EXPECT_EQ(m["out_of_order_reads"], 0u);  // the read-ahead followed the RTL's own order
+    EXPECT_GT(m["lines_read"], 0u);
+    EXPECT_GT(m["bursts_written"], 0u);
+}
+
+// The functional DDR2 (fixed latency, annotated) also stalls the engine and gives the same results.
+TEST(EkfEngine, FunctionalDdr2AnnotatedLatencyStalls) {
+    Bench rtl("ekf_rtl", {{"model", "rtl"}, {"sigma", "ddr2"}}, {{"model", "functional"}, {"latency", "200ns"}});
+    Bench tlm("ekf_tlm", {{"model", "tlm"}, {"sigma", "ddr2"}}, {{"model", "functional"}, {"latency", "200ns"}});
+    const std::vector<Timing> t = run_sequence({&rtl, &tlm});
+    if (HasFailure()) return;
+    for (int e = 0; e < 2; ++e)
+        for (std::uint32_t s : t[e].stalls) EXPECT_GE(s, 20u) << (e ? "tlm" : "rtl");  // 200 ns at 100 MHz
+}
+
+// Refused commands set STATUS.ERROR (and the interrupt) and leave the store alone.
+TEST(EkfEngine, RefusedCommandsTouchNothing) {
+    Bench b("ekf", {{"model", "rtl"}, {"sigma", "bram"}});
+    std::mt19937 rng(7);
+    const std::vector<std::uint32_t> before = random_store(rng);
+    b.load(before);
+    sc_core::sc_start(sc_core::SC_ZERO_TIME);
+    EngineCommand bad_op = random_command(rng, EngineOp::Predict, 9, 0);
+    bad_op.op = static_cast<EngineOp>(3);
+    const EngineCommand too_big = random_command(rng, EngineOp::Predict, kCapacity + 3, 0);
+    const EngineCommand bad_slot = random_command(rng, EngineOp::Update, 9, 2);  // SIZE 9 holds slots 0, 1
+    for (const EngineCommand& cmd : {bad_op, too_big, bad_slot}) {
+        b.start(cmd, b.store_addr);
+        run_until_idle({&b});
+        EXPECT_EQ(b.status() & 7u, 4u) << "SIZE " << cmd.size << " SLOT " << cmd.slot;  // ERROR only
+        EXPECT_TRUE(b.irq);
+        b.probe.write32(EkfEngine::STATUS, 4);  // W1C ERROR
+        EXPECT_FALSE(b.irq);
+        EXPECT_EQ(b.status() & 7u, 0u);
+        EXPECT_EQ(b.probe.read32(EkfEngine::ERROR_ADDR), 0u);  // not a memory fault
+    }
+    EXPECT_EQ(b.store(), before);
+    EXPECT_TRUE(b.engine->operations().empty());
+    EXPECT_EQ(b.engine->metrics()["operations_refused"], 3u);
+    EXPECT_FALSE(b.run.stopped());
+}
+
+// A store that does not lie in its memory is refused with ERROR_ADDR = STATE_ADDR: with
+// sigma = bram one running past the end of EKF_BRAM, with sigma = ddr2 one in EKF_BRAM.
+TEST(EkfEngine, StoreOutsideItsMemorySetsErrorAddr) {
+    Bench bram("ekf_bram", {{"model", "tlm"}, {"sigma", "bram"}});
+    Bench ddr2("ekf_ddr2", {{"model", "tlm"}, {"sigma", "ddr2"}});
+    std::mt19937 rng(9);
+    const std::vector<std::uint32_t> before = random_store(rng);
+    bram.load(before);
+    sc_core::sc_start(sc_core::SC_ZERO_TIME);
+    const EngineCommand cmd = random_command(rng, EngineOp::Predict, kCapacity, 0);
+    const std::uint32_t past_end = kBramBase + kBramSize - 4 * ekf::store_words(kCapacity) + 4;
+    bram.start(cmd, past_end);
+    ddr2.start(cmd, kBramStore);
+    run_until_idle({&bram, &ddr2});
+    EXPECT_EQ(bram.status() & 7u, 4u);
+    EXPECT_EQ(bram.probe.read32(EkfEngine::ERROR_ADDR), past_end);
+    EXPECT_EQ(ddr2.status() & 7u, 4u);
+    EXPECT_EQ(ddr2.probe.read32(EkfEngine::ERROR_ADDR), kBramStore);
+    EXPECT_EQ(bram.store(), before);
+    EXPECT_FALSE(bram.run.stopped());
+    EXPECT_FALSE(ddr2.run.stopped());
+}
+
+// EKF_BRAM is memory for the CPU: bus reads and writes, DMI and debug access.
+TEST(EkfEngine, BramWindowIsCpuMemory) {
+    Bench b("ekf", {{"model", "rtl"}, {"sigma", "bram"}});
+    sc_core::sc_start(sc_core::SC_ZERO_TIME);
+    b.cpu.write32(0x3fffc, 0x3f800000);
+    EXPECT_EQ(b.cpu.last, tlm::TLM_OK_RESPONSE);
+    EXPECT_EQ(b.cpu.read32(0x3fffc), 0x3f800000u);
+    b.cpu.read32(0x40000);
+    EXPECT_EQ(b.cpu.last, tlm::TLM_ADDRESS_ERROR_RESPONSE);
+    tlm::tlm_generic_payload trans;
+    tlm::tlm_dmi dmi;
+    trans.set_address(0);
+    ASSERT_TRUE(b.cpu.socket->get_direct_mem_ptr(trans, dmi));
+    EXPECT_EQ(dmi.get_end_address(), kBramSize - 1);
+    EXPECT_TRUE(dmi.is_read_write_allowed());
+    std::uint32_t word;
+    std::memcpy(&word, dmi.get_dmi_ptr() + 0x3fffc, 4);
+    EXPECT_EQ(word, 0x3f800000u);
+    std::uint32_t debug_word = 0;
+    trans.set_command(tlm::TLM_READ_COMMAND);
+    trans.set_address(0x3fffc);
+    trans.set_data_ptr(reinterpret_cast<unsigned char*>(&debug_word));
+    trans.set_data_length(4);
+    EXPECT_EQ(b.cpu.socket->transport_dbg(trans), 4u);
+    EXPECT_EQ(debug_word, 0x3f800000u);
+}
+
+// The thesis's 100 landmarks need 46 of the XC5VLX50's 48 RAMB36 for the store.
+TEST(EkfEngine, ReportsRamb36OfTheStore) {
+    config::Registry reg = registry();
+    config::Settings settings(reg);
+    RunControl run;
+    EkfEngine engine("ekf", settings.section("ekf"), run, kDdr2Base, Ddr2::capacity, kDdr2Base, kBramBase, kBramSize);
+    const auto m = engine.metrics();
+    EXPECT_EQ(m["store_bytes"], 4u * 46359u);
+    EXPECT_EQ(m["ramb36_needed"], 46u);  // ceil(46359 * 32 / 32768)
+}
+
+// A store of 3 + 3 * max_landmarks rows that does not fit EKF_BRAM is a configuration error naming
+// both keys and the largest max_landmarks that fits (119 for 256 KiB).
+TEST(EkfEngine, StoreThatDoesNotFitBramIsAnInputError) {
+    config::Registry reg = registry();
+    config::Settings settings(reg);
+    settings.set("ekf", "max_landmarks", "120", config::Origin{"s.yaml", 7, 18});
+    RunControl run;
+    try {
+        EkfEngine engine("ekf", settings.section("ekf"), run, kDdr2Base, Ddr2::capacity, kDdr2Base, kBramBase,
+                         kBramSize);
+        FAIL() << "accepted a 363-row store in 256 KiB";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("s.yaml:7:18"), std::string::npos) << what;
+        EXPECT_NE(what.find("ekf.max_landmarks"), std::string::npos) << what;
+        EXPECT_NE(what.find("ekf.sigma"), std::string::npos) << what;
+        EXPECT_NE(what.find("is 119"), std::string::npos) << what;
+    }
+}
