@@ -34,7 +34,7 @@ harris:
   store: ddr2
   stage1_clock: 100MHz   # the ML501's system clock (peripherals.md 4.6)
   stage2_clock: 100MHz
-  threshold: 5000        # door_approach.yaml says why
+  threshold: 5000        # door_replay.yaml says why
 
 expect:
   - metric: corner_latency.frames_reported

@@ -30,7 +30,7 @@ harris:
   store: ddr2
   stage1_clock: 429MHz
   stage2_clock: 365MHz
-  threshold: 5000   # door_approach.yaml says why
+  threshold: 5000   # door_replay.yaml says why
 
 expect:
   # 307200 / 429 MHz + 307200 / 365 MHz = 1.558 ms is the thesis's arithmetic; the two passes' fill

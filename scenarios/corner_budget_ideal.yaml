@@ -32,7 +32,7 @@ harris:
   store: onchip
   stage1_clock: 200MHz
   stage2_clock: 200MHz
-  threshold: 5000   # door_approach.yaml says why
+  threshold: 5000   # door_replay.yaml says why
 
 expect:
   # W*H + pipeline fill: 307200 + 5164 clocks (harris_cycles.h: 4W + 40 for the two 5x5 windows and

@@ -1,8 +1,9 @@
-# The thesis experiment (digest section 6): the robot photographs a door from 256 cm down to 242 cm
-# in 2 cm steps (8 stereo frames) with known motion u_r = 20 mm, u_beta = 0. `robot-vp replay` runs
-# the reference pipeline on the rendered frames; the expectations compare with the thesis's table
+# The thesis experiment (digest section 6) through the reference pipeline, without the SoC: the robot
+# photographs a door from 256 cm down to 242 cm in 2 cm steps (8 stereo frames) with known motion
+# u_r = 20 mm, u_beta = 0. `robot-vp replay` runs the reference pipeline on the rendered frames
+# (door_approach.yaml runs the same experiment on the whole SoC); the expectations compare with the thesis's table
 # (section 3.5: 26 expected corners; 25/26 found left, 24 right, 22 matched) and with ground truth.
-name: door_approach
+name: door_replay
 description: door seen from 2560 mm down to 2420 mm, known motion, reference pipeline
 seed: 1
 

@@ -5,12 +5,17 @@ target_include_directories(rvp_scenario PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(rvp_scenario PUBLIC rvp_config rvp_world yaml-cpp nlohmann_json::nlohmann_json)
 
 add_library(rvp_platform STATIC platform/soc.cpp platform/corner_latency.cpp)
-target_link_libraries(rvp_platform PUBLIC rvp_cpu rvp_bus rvp_memory rvp_clint rvp_plic rvp_uart rvp_simctl
-                      rvp_sccb rvp_ov7720 rvp_cam_rx rvp_ddr2 rvp_harris_core rvp_encoders)
+target_link_libraries(rvp_platform PUBLIC rvp_ekf_ref rvp_cpu rvp_bus rvp_memory rvp_clint rvp_plic rvp_uart rvp_simctl
+                      rvp_sccb rvp_ov7720 rvp_cam_rx rvp_ddr2 rvp_harris_core rvp_encoders rvp_ekf_device)
 
 add_library(rvp_replay STATIC replay/replay.cpp)
 target_link_libraries(rvp_replay PUBLIC rvp_scenario rvp_world rvp_harris_ref rvp_stereo_ref rvp_ekf_ref ${OpenCV_LIBS})
 
+# The SLAM firmware's link to the VP: its parameters from the scenario, its report against the ground truth.
+add_library(rvp_slam_link STATIC slam/slam_link.cpp slam/top_view.cpp)
+target_include_directories(rvp_slam_link PUBLIC ${CMAKE_SOURCE_DIR}/firmware/slam ${CMAKE_SOURCE_DIR}/firmware/stereo)
+target_link_libraries(rvp_slam_link PUBLIC rvp_replay rvp_ekf_engine rvp_world fmt::fmt ${OpenCV_LIBS} PkgConfig::SystemC)
+
 add_executable(robot-vp cli/main.cpp cli/commands.cpp cli/ddr2_trace.cpp)
-target_link_libraries(robot-vp PRIVATE rvp_platform rvp_scenario rvp_replay rvp_gdb CLI11::CLI11 fmt::fmt)
+target_link_libraries(robot-vp PRIVATE rvp_platform rvp_scenario rvp_replay rvp_slam_link rvp_gdb CLI11::CLI11 fmt::fmt)
 target_compile_definitions(robot-vp PRIVATE RVP_DEFAULT_FIRMWARE_DIR="${RVP_FIRMWARE_DIR}")

@@ -18,7 +18,9 @@ set(CMAKE_BUILD_TYPE "" CACHE STRING "" FORCE)  # optimisation is chosen below, 
 set(firmware_root ${CMAKE_CURRENT_SOURCE_DIR}/..)
 set(linker_script ${firmware_root}/common/rvp_firmware.ld)
 
-add_compile_options(-O2 -g -Wall -Wextra -ffunction-sections -fdata-sections)
+# -ffp-contract=off: GCC fuses multiply-adds by default on RV32F; the float code (odometry, matcher,
+# triangulation, EKF front-end) is tested against host builds that round every product and sum.
+add_compile_options(-O2 -g -Wall -Wextra -ffunction-sections -fdata-sections -ffp-contract=off)
 if(RVP_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -75,6 +77,13 @@ target_compile_definitions(bench PRIVATE BENCH_SCALE=${RVP_BENCH_SCALE}u)
 rvp_add_program(camera_demo)
 rvp_add_program(corner_budget)
 rvp_add_program(dma_fault)
+
+# slam: the robot's main loop with the stereo firmware and the EKF front-end.
+add_library(rvp_stereo OBJECT ${firmware_root}/stereo/stereo_match.c ${firmware_root}/stereo/triangulate.c)
+target_include_directories(rvp_stereo PUBLIC ${firmware_root}/stereo)
+rvp_add_program(slam SOURCES ${firmware_root}/slam/ekf_slam.c ${firmware_root}/drivers/ekf_engine.c)
+target_link_libraries(slam PRIVATE rvp_stereo)
+target_include_directories(slam PRIVATE ${firmware_root}/slam)
 
 get_property(programs GLOBAL PROPERTY RVP_PROGRAMS)
 if(DEFINED RVP_EXPECTED_PROGRAMS AND NOT programs STREQUAL RVP_EXPECTED_PROGRAMS)

@@ -105,12 +105,12 @@ void CamRx::update_irq() {
     if (irq) irq(level);
 }
 
-void CamRx::frame_start(std::uint64_t index, const sc_core::sc_time& at) {
+bool CamRx::frame_start(std::uint64_t index, const sc_core::sc_time& at) {
     capturing_ = false;
     const std::uint32_t ctrl = registers.value(CTRL);
     if (!(ctrl & CTRL_ENABLE) || error_) {
         ++frames_skipped_;
-        return;
+        return false;
     }
     const unsigned buffer = next_buffer_ % ring_size_;
     CaptureRecord rec;
@@ -128,6 +128,7 @@ void CamRx::frame_start(std::uint64_t index, const sc_core::sc_time& at) {
               "BUF_ADDR" + std::to_string(buffer) + " = " + hex(rec.address) + " is outside DDR2 (" +
                   hex(region("ddr2").base) + " .. " + hex(region("ddr2").base + region("ddr2").size - 1) + ")",
               capture_seq_);
+    return true;
 }
 
 void CamRx::line(int y, const std::uint8_t* bytes, std::size_t count, const sc_core::sc_time& first_byte,

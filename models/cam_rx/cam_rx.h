@@ -62,7 +62,7 @@ public:
     std::function<void(bool)> irq;  // level
 
     // DvpSink
-    void frame_start(std::uint64_t index, const sc_core::sc_time& at) override;
+    bool frame_start(std::uint64_t index, const sc_core::sc_time& at) override;
     void line(int y, const std::uint8_t* bytes, std::size_t count, const sc_core::sc_time& first_byte,
               const sc_core::sc_time& byte_period) override;
     void frame_end(std::uint64_t index, const sc_core::sc_time& at) override;

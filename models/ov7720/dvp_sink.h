@@ -12,8 +12,10 @@ namespace rvp {
 class DvpSink {
 public:
     virtual ~DvpSink() = default;
-    // VSYNC of frame `index` (the camera's count of frames output, from 0).
-    virtual void frame_start(std::uint64_t index, const sc_core::sc_time& at) = 0;
+    // VSYNC of frame `index` (the camera's count of frames output, from 0). Returns whether the sink
+    // takes this frame's pixels: when it does not, the camera keeps the frame's timing but skips
+    // producing the pixels (and the world's render behind them) and calls no line().
+    virtual bool frame_start(std::uint64_t index, const sc_core::sc_time& at) = 0;
     // One active line (HREF high): `count` bytes, byte i valid at first_byte + i * byte_period.
     // `y` counts the frame's active lines from 0. The bytes stay valid only during the call.
     virtual void line(int y, const std::uint8_t* bytes, std::size_t count, const sc_core::sc_time& first_byte,

@@ -237,7 +237,21 @@ void Ov7720::emit_frame(const Timing& t, const Window& w, sc_core::sc_time frame
     height_ = w.height;
 
     const std::uint64_t index = frames_;
-    if (sink) sink->frame_start(index, frame_start);
+    const bool taken = sink && sink->frame_start(index, frame_start);
+    if (!taken) {
+        // Nobody captures this frame: its pixels are unobservable, so they are neither rendered nor
+        // sent; the DVP timing, the counters and the frame's end stay as if they were.
+        const std::uint64_t last_pclk = 2ull * (static_cast<std::uint64_t>(w.first_line + w.height - 1) * kLinePeriodTp +
+                                                w.first_tp) + 2ull * static_cast<std::uint64_t>(w.width);
+        lines_ += static_cast<std::uint64_t>(w.height);
+        bytes_ += 2ull * static_cast<std::uint64_t>(w.width) * static_cast<std::uint64_t>(w.height);
+        ++frames_unobserved_;
+        const sc_core::sc_time end = frame_start + ps(t.pclks_ps(last_pclk));
+        if (end > sc_core::sc_time_stamp()) wait(end - sc_core::sc_time_stamp(), reset_event_);
+        if (sink) sink->frame_end(index, sc_core::sc_time_stamp());
+        ++frames_;
+        return;
+    }
     const bool bars = source_kind_ == "colour_bars" || (com3 & COM3_COLOUR_BAR);
     const Image555& picture = bars ? bars_.frame(index, frame_start) : source_->frame(index, frame_start);
 
@@ -279,6 +293,7 @@ void Ov7720::emit_frame(const Timing& t, const Window& w, sc_core::sc_time frame
 nlohmann::ordered_json Ov7720::metrics() const {
     const std::uint8_t com10 = regs_[COM10];
     return {{"frames", frames_},
+            {"frames_not_captured", frames_unobserved_},
             {"lines", lines_},
             {"bytes", bytes_},
             {"format", format_},

@@ -24,9 +24,10 @@ struct RecordingSink : DvpSink {
     std::vector<sc_core::sc_time> starts, ends;
     std::vector<RecordedLine> lines;
     std::vector<std::size_t> lines_per_frame;
-    void frame_start(std::uint64_t, const sc_core::sc_time& at) override {
+    bool frame_start(std::uint64_t, const sc_core::sc_time& at) override {
         starts.push_back(at);
         lines_per_frame.push_back(0);
+        return true;
     }
     void line(int y, const std::uint8_t* bytes, std::size_t count, const sc_core::sc_time& first,
               const sc_core::sc_time& period) override {

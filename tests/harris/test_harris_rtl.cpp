@@ -211,7 +211,7 @@ TEST(HarrisRtl, ChessboardAndAloeImagesBitExact) {
 }
 
 TEST(HarrisRtl, RenderedDoorFrameBitExact) {
-    const world::Scene scene = world::load_scene_file(RVP_SOURCE_DIR "/scenarios/door_approach.yaml");
+    const world::Scene scene = world::load_scene_file(RVP_SOURCE_DIR "/scenarios/door_replay.yaml");
     world::Renderer renderer(scene.world, scene.rig, 1);
     const world::StereoFrame pair = renderer.render_pair(scene.trajectory.pose_at_frame(0), 0);
     ASSERT_EQ(pair.left.width, 640);

@@ -32,6 +32,8 @@ TEST(AddressMap, RouterRegionsAgreeWithTheTableAndTheFirmwareHeader) {
         {"cam_rx_right", RVP_CAM_RX_RIGHT_BASE, RVP_CAM_RX_RIGHT_SIZE},
         {"harris", RVP_HARRIS_BASE, RVP_HARRIS_SIZE},
         {"encoders", RVP_ENCODERS_BASE, RVP_ENCODERS_SIZE},
+        {"ekf", RVP_EKF_BASE, RVP_EKF_SIZE},
+        {"ekf_bram", RVP_EKF_BRAM_BASE, RVP_EKF_BRAM_SIZE},
     };
     ASSERT_EQ(soc.bus.regions().size(), std::size(address_map));
     ASSERT_EQ(std::size(firmware_view), std::size(address_map));

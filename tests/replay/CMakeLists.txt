@@ -13,7 +13,7 @@ function(rvp_replay_regression name golden exit_code)
 endfunction()
 
 # The thesis experiment on the rendered door: its expectations must hold and its output match.
-rvp_replay_regression(replay.door_approach door_approach.json 0 ${CMAKE_SOURCE_DIR}/scenarios/door_approach.yaml)
+rvp_replay_regression(replay.door_replay door_replay.json 0 ${CMAKE_SOURCE_DIR}/scenarios/door_replay.yaml)
 
 # The real chessboard pairs; shared/data has no extrinsics, so a fixture estimates them first.
 if(EXISTS ${RVP_SHARED_DATA}/opencv-stereo/left01.jpg)

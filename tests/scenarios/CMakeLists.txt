@@ -70,3 +70,34 @@ rvp_cli_test(bad.ddr2_contradicting_timings 2
 rvp_cli_test(bad.harris_onchip_clocks 2
              "harris_onchip_clocks.yaml:4:10: harris.store = onchip .*harris.stage1_clock \\(429 MHz\\) must equal harris.stage2_clock \\(365 MHz\\)"
              run ${BAD}/harris_onchip_clocks.yaml --out ${OUT}/bad_harris)
+
+# The closed loop (issue 5): the SLAM firmware on the whole SoC, its pose and map against the ground
+# truth. The TLM cores compute bit for bit as the RTL does, so they must give the same estimates.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+function(rvp_slam_scenario name scenario expectations)
+  rvp_cli_test(scenario.${name} 0 "SLAM timeline.*${expectations}/${expectations} expectations hold"
+               run ${RVP_SCENARIOS}/${scenario}.yaml --out ${OUT}/${name})
+  rvp_cli_test(scenario.${name}_tlm 0 "SLAM timeline.*${expectations}/${expectations} expectations hold"
+               run ${RVP_SCENARIOS}/${scenario}.yaml --set harris.model=tlm --set ekf.model=tlm --out ${OUT}/${name}_tlm)
+  set_tests_properties(scenario.${name} PROPERTIES FIXTURES_SETUP ${name}_rtl TIMEOUT 900)
+  set_tests_properties(scenario.${name}_tlm PROPERTIES FIXTURES_SETUP ${name}_tlm TIMEOUT 900)
+  add_test(NAME scenario.${name}_same_estimates
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/compare_estimates.py
+                   ${OUT}/${name}/report.json ${OUT}/${name}_tlm/report.json)
+  set_tests_properties(scenario.${name}_same_estimates PROPERTIES FIXTURES_REQUIRED "${name}_rtl;${name}_tlm")
+endfunction()
+rvp_slam_scenario(door_approach door_approach 5)
+rvp_slam_scenario(room_loop room_loop 9)
+
+# SLAM bad input: the run goes on and the report warns; the firmware's limits are exit 2.
+set(SLAM ${CMAKE_CURRENT_SOURCE_DIR}/slam)
+rvp_cli_test(slam.state_full 0 "4/4 expectations hold" run ${SLAM}/state_full.yaml --out ${OUT}/slam_state_full)
+rvp_cli_test(slam.leaves_world 0 "3/3 expectations hold" run ${SLAM}/leaves_world.yaml --out ${OUT}/slam_leaves_world)
+rvp_cli_test(slam.no_texture 0 "4/4 expectations hold" run ${SLAM}/no_texture.yaml --out ${OUT}/slam_no_texture)
+rvp_cli_test(bad.slam_max_landmarks 2 "ekf.max_landmarks = 200: the SLAM firmware holds at most 100 landmarks"
+             run ${RVP_SCENARIOS}/door_approach.yaml --set ekf.max_landmarks=200 --set ekf.sigma=ddr2 --out ${OUT}/bad_slam_n)
+# The same N with the store on chip: it does not fit the EKF_BRAM window.
+rvp_cli_test(bad.ekf_bram_too_small 2 "ekf.max_landmarks = 200 with ekf.sigma = bram \\(.*door_approach.yaml:[0-9]+:[0-9]+\\) needs a"
+             run ${RVP_SCENARIOS}/door_approach.yaml --set ekf.max_landmarks=200 --out ${OUT}/bad_ekf_bram)
+rvp_cli_test(bad.slam_landmark_init 2 "ekf.landmark_init = kalman_large_prior: the SLAM firmware implements inverse_jacobian only"
+             run ${RVP_SCENARIOS}/door_approach.yaml --set ekf.landmark_init=kalman_large_prior --out ${OUT}/bad_slam_init)

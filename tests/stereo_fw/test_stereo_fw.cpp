@@ -1,6 +1,6 @@
 // The firmware matcher and triangulation (firmware/stereo, C99, compiled natively here) against the
 // C++ references (rtl/stereo/ref): hand-made cases, Harris corners of the real chessboard pairs,
-// and the rendered door of scenarios/door_approach.yaml. Match sets must be identical; the float
+// and the rendered door of scenarios/door_replay.yaml. Match sets must be identical; the float
 // results must stay inside rounding bounds derived below from the operation counts.
 #include <gtest/gtest.h>
 
@@ -525,7 +525,7 @@ TEST(StereoFwChessboard, HarrisCornersMatchExactlyLikeTheReference) {
 }
 
 TEST(StereoFwDoor, RenderedDoorMatchesAndTriangulatesLikeTheReference) {
-    const std::string path = RVP_SOURCE_DIR "/scenarios/door_approach.yaml";
+    const std::string path = RVP_SOURCE_DIR "/scenarios/door_replay.yaml";
     const YAML::Node root = YAML::LoadFile(path);
     const world::Scene scene = world::load_scene_file(path);
     const world::Renderer renderer(scene.world, scene.rig, root["seed"].as<std::uint64_t>(), 1);

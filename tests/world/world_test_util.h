@@ -21,7 +21,7 @@ inline std::optional<config::Error> scene_error(const std::string& text,
     return std::nullopt;
 }
 
-inline Scene door_scene() { return load_scene_file(RVP_SOURCE_DIR "/scenarios/door_approach.yaml"); }
+inline Scene door_scene() { return load_scene_file(RVP_SOURCE_DIR "/scenarios/door_replay.yaml"); }
 
 // A wall facing the robot at x = distance, plus whatever objects follow.
 inline std::string wall_scene(double distance, const std::string& color, const std::string& extra = "") {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 
 #include <fmt/core.h>
 #include <systemc>
@@ -15,11 +16,11 @@
 #include "common/input_error.h"
 #include "common/log.h"
 #include "common/run_control.h"
-#include "ekf/ref/ekf_keys.h"
 #include "gdb/gdb_server.h"
 #include "stereo/ref/stereo_keys.h"
 #include "vp/platform/soc.h"
 #include "vp/scenario/scenario.h"
+#include "vp/slam/slam_link.h"
 
 #ifndef RVP_DEFAULT_FIRMWARE_DIR
 #define RVP_DEFAULT_FIRMWARE_DIR "firmware"
@@ -41,8 +42,40 @@ config::Registry platform_registry() {
     config::Registry registry;
     Soc::declare(registry);
     registry.add(stereo::stereo_config_spec());
-    registry.add(ekf::ekf_config_spec());
+    registry.add(slam::slam_config_spec());
     return registry;
+}
+
+// A firmware with a `slam_params` symbol (firmware/slam) gets the scenario's parameters there before
+// the CPU starts; returns where, or nothing for other firmware.
+std::optional<std::uint32_t> fill_slam_params(Soc& soc, const config::Settings& settings, const Scenario& scenario,
+                                              slam_params& params) {
+    const auto symbol = soc.firmware_symbols().find("slam_params");
+    if (symbol == soc.firmware_symbols().end()) return std::nullopt;
+    if (!scenario.scene)
+        throw InputError(scenario.file + ":1:1: firmware '" + scenario.firmware +
+                         "' is the SLAM firmware: the scenario needs world:, trajectory: and stereo:");
+    params = slam::make_params(settings, *scenario.scene);
+    if (!soc.write_memory(symbol->second, &params, sizeof params))
+        throw InputError(scenario.firmware_path + ": slam_params at " + fmt::format("0x{:08x}", symbol->second) +
+                         " is not in memory");
+    return symbol->second;
+}
+
+slam::Evaluation evaluate_slam(const Soc& soc, const slam_params& params, const Scenario& scenario, double simulated_s,
+                               const std::string& plot_path) {
+    const auto report = soc.firmware_symbols().find("slam_report");
+    if (report == soc.firmware_symbols().end()) {
+        slam::Evaluation none;
+        none.metrics = {{"status", "no report"}, {"warnings", {"the firmware has no slam_report symbol"}}};
+        return none;
+    }
+    std::vector<slam::LeftCapture> captures;
+    for (const CaptureRecord& r : soc.cam_rx_left.records()) captures.push_back({r.camera_frame, r.frame_start});
+    double frame_period = soc.cam_left.metrics().value("frame_period_s", 0.0);
+    if (!(frame_period > 0)) frame_period = 1.0 / params.fps;
+    return slam::evaluate([&soc](std::uint64_t a, void* out, std::size_t n) { return soc.read_memory(a, out, n); },
+                          report->second, params, *scenario.scene, captures, frame_period, simulated_s, plot_path);
 }
 
 void print_error(const std::string& message) { std::fprintf(stderr, "robot-vp: error: %s\n", message.c_str()); }
@@ -111,9 +144,12 @@ int run(const RunOptions& options) {
 
     RunControl control;
     std::unique_ptr<Soc> soc;
+    slam_params slam{};
+    std::optional<std::uint32_t> slam_params_address;
     try {
         soc = std::make_unique<Soc>("soc", settings, control, scenario.scene, scenario.seed);
         soc->load_firmware(scenario.firmware_path);
+        slam_params_address = fill_slam_params(*soc, settings, scenario, slam);
     } catch (const InputError& e) {
         print_error(e.what());
         return BadInput;
@@ -164,6 +200,15 @@ int run(const RunOptions& options) {
     nlohmann::ordered_json metrics = soc->metrics();
     const CornerLatencyReport corner_latency = soc->corner_latency();
     if (!soc->harris.runs().empty()) metrics["corner_latency"] = corner_latency.to_json();
+    const fs::path out = options.out_dir.empty() ? fs::path("out") / scenario.name : fs::path(options.out_dir);
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    std::string slam_table;
+    if (slam_params_address) {
+        const slam::Evaluation ev = evaluate_slam(*soc, slam, scenario, simulated, (out / "top_view.png").string());
+        metrics["slam"] = ev.metrics;
+        slam_table = ev.timeline_table;
+    }
     metrics["run"] = {{"stop", stop_kind_name(control.kind())},
                       {"exit_code", control.kind() == StopKind::FirmwareExit
                                         ? nlohmann::ordered_json(control.exit_code())
@@ -196,9 +241,6 @@ int run(const RunOptions& options) {
                       {"mips", wall > 0 ? static_cast<double>(instructions) / wall / 1e6 : 0.0},
                       {"harris", soc->harris.host_metrics()}};
 
-    const fs::path out = options.out_dir.empty() ? fs::path("out") / scenario.name : fs::path(options.out_dir);
-    std::error_code ec;
-    fs::create_directories(out, ec);
     std::ofstream file(out / "report.json");
     if (!file) {
         print_error("cannot write " + (out / "report.json").string());
@@ -207,7 +249,9 @@ int run(const RunOptions& options) {
     file << report.dump(2) << "\n";
 
     std::fflush(stdout);
-    if (!options.quiet && !corner_latency.frames.empty()) std::printf("%s", corner_latency.table().c_str());
+    if (!options.quiet && !corner_latency.frames.empty() && slam_table.empty())
+        std::printf("%s", corner_latency.table().c_str());
+    if (!options.quiet && !slam_table.empty()) std::printf("%s", slam_table.c_str());
     if (!options.quiet)
         for (const auto& e : expectations)
             std::printf("  %s  %s (value: %s)\n", e["verdict"] == "pass" ? "PASS" : "FAIL",

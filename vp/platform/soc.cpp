@@ -6,6 +6,7 @@
 #include "common/input_error.h"
 #include "cpu/elf_loader.h"
 #include "vp/platform/address_map.h"
+#include "ekf/ref/ekf_keys.h"
 #include "harris/ref/harris_keys.h"
 #include "vp/world/scene.h"
 
@@ -26,11 +27,12 @@ void Soc::declare(config::Registry& registry) {
     registry.add(CamRx::config_spec("cam_rx_right"));
     registry.add(harris::harris_config_spec());
     registry.add(Encoders::config_spec());
+    registry.add(ekf::ekf_config_spec());
 }
 
-void Soc::LeftDvp::frame_start(std::uint64_t index, const sc_core::sc_time& at) {
+bool Soc::LeftDvp::frame_start(std::uint64_t index, const sc_core::sc_time& at) {
     encoders_.frame_start(at);
-    rx_.frame_start(index, at);
+    return rx_.frame_start(index, at);
 }
 void Soc::LeftDvp::line(int y, const std::uint8_t* bytes, std::size_t count, const sc_core::sc_time& first_byte,
                         const sc_core::sc_time& byte_period) {
@@ -91,7 +93,9 @@ Soc::Soc(sc_core::sc_module_name name, const config::Settings& settings, RunCont
       harris("harris", settings.section("harris"), run, region("ddr2").base, region("ddr2").size,
              region("ddr2").base),
       encoders("encoders", settings.section("encoders"),
-               scene ? std::shared_ptr<const world::Trajectory>(scene, &scene->trajectory) : nullptr, seed) {
+               scene ? std::shared_ptr<const world::Trajectory>(scene, &scene->trajectory) : nullptr, seed),
+      ekf("ekf", settings.section("ekf"), run, region("ddr2").base, region("ddr2").size, region("ddr2").base,
+          region("ekf_bram").base, region("ekf_bram").size) {
     cpu.bus.bind(bus.initiators);
     // The DMA masters bind straight to DDR2 controller ports, in priority order (binding i uses port
     // min(i, ddr2.ports - 1); with fixed_priority port 0 wins): the cameras first, since a late
@@ -100,6 +104,7 @@ Soc::Soc(sc_core::sc_module_name name, const config::Settings& settings, RunCont
     cam_rx_left.memory.bind(ddr2.socket);
     cam_rx_right.memory.bind(ddr2.socket);
     harris.dma.bind(ddr2.socket);
+    ekf.dma.bind(ddr2.socket);
     cam_rx_left.window_base = region("ddr2").base;
     cam_rx_right.window_base = region("ddr2").base;
     cam_left.sink = &left_dvp_;
@@ -125,6 +130,11 @@ Soc::Soc(sc_core::sc_module_name name, const config::Settings& settings, RunCont
         else if (n == "cam_rx_right") bus.targets.bind(cam_rx_right.socket);
         else if (n == "harris") bus.targets.bind(harris.socket);
         else if (n == "encoders") bus.targets.bind(encoders.socket);
+        else if (n == "ekf") bus.targets.bind(ekf.socket);
+        else if (n == "ekf_bram") {
+            bus.targets.bind(ekf.bram);
+            size = ekf.bram_size();
+        }
         else throw std::logic_error("address map region '" + n + "' has no model in the SoC");
         bus.map(n, r.base, size, index++);
     }
@@ -138,6 +148,7 @@ Soc::Soc(sc_core::sc_module_name name, const config::Settings& settings, RunCont
     cam_rx_right.irq = [this](bool level) { plic.set_source(region("cam_rx_right").irq, level); };
     harris.irq = [this](bool level) { plic.set_source(region("harris").irq, level); };
     encoders.irq = [this](bool level) { plic.set_source(region("encoders").irq, level); };
+    ekf.irq = [this](bool level) { plic.set_source(region("ekf").irq, level); };
 }
 
 namespace {
@@ -145,10 +156,8 @@ namespace {
 // (a segment aimed at a device window or at no region at all is refused). Works before elaboration
 // ends, when the router's sockets cannot be used yet.
 struct LoadPort : tlm::tlm_fw_transport_if<> {
-    const Router& bus;
-    Memory& bram;
-    Ddr2& ddr2;
-    LoadPort(const Router& r, Memory& b, Ddr2& d) : bus(r), bram(b), ddr2(d) {}
+    Soc& soc;
+    explicit LoadPort(Soc& s) : soc(s) {}
     void b_transport(tlm::tlm_generic_payload& t, sc_core::sc_time&) override {
         t.set_response_status(tlm::TLM_COMMAND_ERROR_RESPONSE);
     }
@@ -157,19 +166,39 @@ struct LoadPort : tlm::tlm_fw_transport_if<> {
     }
     bool get_direct_mem_ptr(tlm::tlm_generic_payload&, tlm::tlm_dmi&) override { return false; }
     unsigned transport_dbg(tlm::tlm_generic_payload& t) override {
-        const Router::Region* r = bus.decode(t.get_address(), t.get_data_length());
-        std::uint8_t* memory = !r ? nullptr : r->name == "bram" ? bram.data() : r->name == "ddr2" ? ddr2.data() : nullptr;
-        if (!memory || !t.is_write()) return 0;
-        std::memcpy(memory + (t.get_address() - r->base), t.get_data_ptr(), t.get_data_length());
+        if (!t.is_write() || !soc.write_memory(t.get_address(), t.get_data_ptr(), t.get_data_length())) return 0;
         return t.get_data_length();
     }
 };
 }  // namespace
 
+std::uint8_t* Soc::memory_window(std::uint64_t address, std::size_t bytes) const {
+    const Router::Region* r = bus.decode(address, bytes);
+    if (!r) return nullptr;
+    std::uint8_t* base = r->name == "bram"       ? const_cast<Memory&>(bram).data()
+                         : r->name == "ddr2"     ? const_cast<Ddr2&>(ddr2).data()
+                         : r->name == "ekf_bram" ? const_cast<EkfEngine&>(ekf).bram_data()
+                                                 : nullptr;
+    return base ? base + (address - r->base) : nullptr;
+}
+
+bool Soc::read_memory(std::uint64_t address, void* out, std::size_t bytes) const {
+    const std::uint8_t* p = memory_window(address, bytes);
+    if (p) std::memcpy(out, p, bytes);
+    return p != nullptr;
+}
+
+bool Soc::write_memory(std::uint64_t address, const void* data, std::size_t bytes) {
+    std::uint8_t* p = memory_window(address, bytes);
+    if (p) std::memcpy(p, data, bytes);
+    return p != nullptr;
+}
+
 void Soc::load_firmware(const std::string& path) {
     const ElfImage image = read_elf(path);
-    LoadPort port(bus, bram, ddr2);
+    LoadPort port(*this);
     load_elf(image, port);
+    firmware_symbols_ = image.symbols;
     cpu.reset(image.entry);
 }
 
@@ -196,7 +225,7 @@ nlohmann::ordered_json Soc::metrics() const {
             {"uart", uart.metrics()},   {"simctl", simctl.metrics()}, {"sccb", sccb.metrics()},
             {"cam_left", cam_left.metrics()}, {"cam_right", cam_right.metrics()},
             {"cam_rx_left", cam_rx_left.metrics()}, {"cam_rx_right", cam_rx_right.metrics()},
-            {"harris", harris.metrics()}, {"encoders", encoders.metrics()}};
+            {"harris", harris.metrics()}, {"encoders", encoders.metrics()}, {"ekf", ekf.metrics()}};
 }
 
 }  // namespace rvp

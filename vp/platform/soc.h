@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -16,6 +17,7 @@
 #include "common/run_control.h"
 #include "cpu/cpu.h"
 #include "ddr2/ddr2.h"
+#include "ekf/ekf_engine_device.h"
 #include "encoders/encoders.h"
 #include "harris/harris_core.h"
 #include "memory/memory.h"
@@ -45,6 +47,13 @@ public:
     // Throws InputError for a bad file or a segment outside mapped memory.
     void load_firmware(const std::string& path);
 
+    // The loaded firmware's symbols (.symtab: name -> address).
+    const std::map<std::string, std::uint32_t>& firmware_symbols() const { return firmware_symbols_; }
+    // Untimed access to the memories at CPU-view addresses (the VP filling the firmware's parameters,
+    // reading its report); false when [address, address + bytes) is not inside one memory.
+    bool read_memory(std::uint64_t address, void* out, std::size_t bytes) const;
+    bool write_memory(std::uint64_t address, const void* data, std::size_t bytes);
+
     nlohmann::ordered_json metrics() const;
     // Per camera frame, VSYNC to corners in the firmware, from the capture and Harris run records.
     CornerLatencyReport corner_latency() const;
@@ -71,6 +80,7 @@ public:
     CamRx cam_rx_right;
     HarrisCore harris;
     Encoders encoders;
+    EkfEngine ekf;
 
 private:
     // cam_left's DVP port: the capture DMA, and the encoders' latch on the frame's VSYNC (so the
@@ -78,7 +88,7 @@ private:
     class LeftDvp : public DvpSink {
     public:
         LeftDvp(CamRx& rx, Encoders& enc) : rx_(rx), encoders_(enc) {}
-        void frame_start(std::uint64_t index, const sc_core::sc_time& at) override;
+        bool frame_start(std::uint64_t index, const sc_core::sc_time& at) override;
         void line(int y, const std::uint8_t* bytes, std::size_t count, const sc_core::sc_time& first_byte,
                   const sc_core::sc_time& byte_period) override;
         void frame_end(std::uint64_t index, const sc_core::sc_time& at) override;
@@ -87,6 +97,10 @@ private:
         Encoders& encoders_;
     };
     LeftDvp left_dvp_{cam_rx_left, encoders};
+    std::map<std::string, std::uint32_t> firmware_symbols_;
+
+    // The bytes behind [address, address + bytes) if they lie inside one memory, else null.
+    std::uint8_t* memory_window(std::uint64_t address, std::size_t bytes) const;
 
     std::shared_ptr<FrameSource> camera_source(const config::Section& cfg, bool left,
                                                const std::shared_ptr<const world::Scene>& scene,

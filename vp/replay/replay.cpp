@@ -29,6 +29,23 @@ namespace rvp::replay {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
+stereo::StereoCalibration calibration_of(const world::StereoRig& rig) {
+    auto intrinsics = [](const world::CameraModel& c) {
+        stereo::CameraIntrinsics i;
+        i.fx = c.fx, i.fy = c.fy, i.cx = c.cx, i.cy = c.cy, i.skew = c.skew;
+        i.k1 = c.kc[0], i.k2 = c.kc[1], i.p1 = c.kc[2], i.p2 = c.kc[3], i.k3 = c.kc[4];
+        return i;
+    };
+    stereo::StereoCalibration cal;
+    cal.left = intrinsics(rig.left);
+    cal.right = intrinsics(rig.right);
+    cal.R = rig.R;
+    cal.T = rig.T;
+    cal.image_width = rig.left.width;
+    cal.image_height = rig.left.height;
+    return cal;
+}
+
 namespace {
 
 // Where a designed corner of the world must appear for a triangulated point to count as it: the
@@ -47,23 +64,6 @@ struct Sequence {
     std::shared_ptr<const world::Renderer> renderer;
     ekf::CameraMount mount;
 };
-
-stereo::StereoCalibration calibration_of(const world::StereoRig& rig) {
-    auto intrinsics = [](const world::CameraModel& c) {
-        stereo::CameraIntrinsics i;
-        i.fx = c.fx, i.fy = c.fy, i.cx = c.cx, i.cy = c.cy, i.skew = c.skew;
-        i.k1 = c.kc[0], i.k2 = c.kc[1], i.p1 = c.kc[2], i.p2 = c.kc[3], i.k3 = c.kc[4];
-        return i;
-    };
-    stereo::StereoCalibration cal;
-    cal.left = intrinsics(rig.left);
-    cal.right = intrinsics(rig.right);
-    cal.R = rig.R;
-    cal.T = rig.T;
-    cal.image_width = rig.left.width;
-    cal.image_height = rig.left.height;
-    return cal;
-}
 
 bool is_image(const fs::path& p) {
     std::string ext = p.extension().string();

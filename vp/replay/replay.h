@@ -8,7 +8,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "stereo/ref/calibration.h"
 #include "vp/config/config.h"
+#include "vp/world/stereo_rig.h"
 
 namespace rvp::replay {
 
@@ -25,6 +27,9 @@ struct Result {
     int failed_expectations = 0;
     std::string out_dir;
 };
+
+// The reference's calibration of a rendered world's rig (the same cameras the renderer uses).
+stereo::StereoCalibration calibration_of(const world::StereoRig& rig);
 
 // Throws config::Error / rvp::InputError for bad input (the CLI maps them to exit code 2).
 Result run(const Options& options, const config::Registry& registry);

@@ -278,7 +278,14 @@ bool evaluate(const Expectation& e, const nlohmann::ordered_json& metrics, nlohm
     }
     value = *node;
     using Op = Expectation::Op;
-    if (e.op == Op::Contains) return node->is_string() && node->get<std::string>().find(e.text) != std::string::npos;
+    if (e.op == Op::Contains) {
+        // A list (the report's warnings, say) contains the text when one of its strings does.
+        auto holds = [&e](const nlohmann::ordered_json& v) {
+            return v.is_string() && v.get<std::string>().find(e.text) != std::string::npos;
+        };
+        if (node->is_array()) return std::any_of(node->begin(), node->end(), holds);
+        return holds(*node);
+    }
     if (e.op == Op::Equals && !(e.numeric && node->is_number())) {
         if (node->is_string()) return node->get<std::string>() == e.text;
         if (node->is_boolean()) return (node->get<bool>() ? "true" : "false") == e.text;

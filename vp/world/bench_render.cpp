@@ -11,7 +11,7 @@
 #include "vp/world/scene.h"
 
 int main(int argc, char** argv) {
-    const std::string path = argc > 1 ? argv[1] : RVP_SOURCE_DIR "/scenarios/door_approach.yaml";
+    const std::string path = argc > 1 ? argv[1] : RVP_SOURCE_DIR "/scenarios/door_replay.yaml";
     const int threads = argc > 2 ? std::atoi(argv[2]) : 1;
     try {
         using clock = std::chrono::steady_clock;

@@ -1,0 +1,60 @@
+// The VP's side of the SLAM firmware (firmware/slam): the scenario's parameters go into the
+// firmware's `slam_params` before the CPU starts, and when the run ends its `slam_report` and the
+// EKF state store are read back and compared with the ground truth of the rendered world: pose and
+// landmark errors, duplicated landmarks, the per-keyframe timeline from exposure to EKF update, and a
+// top-view plot. Both structs are firmware/slam/slam_shared.h, compiled by the VP as by the firmware.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <systemc>
+
+#include "slam_shared.h"
+#include "stereo/ref/calibration.h"
+#include "stereo/ref/stereo_matcher.h"
+#include "vp/config/config.h"
+#include "vp/world/scene.h"
+
+namespace rvp::slam {
+
+// Model "slam": the firmware's keyframe policy and run length.
+config::ModelSpec slam_config_spec();
+
+// Everything the firmware needs from the scenario. Throws InputError naming the key for a value the
+// firmware cannot take (ekf.max_landmarks above SLAM_MAX_LANDMARKS, ekf.landmark_init other than
+// inverse_jacobian, a frame size other than the cameras').
+slam_params make_params(const config::Settings& settings, const world::Scene& scene);
+
+// The firmware's forms of the matcher's keys and of the calibration: the floats of the reference's
+// own float rig (stereo::make_rig<float>), so firmware and reference start from the same numbers.
+stereo_match_params firmware_matcher_params(const stereo::MatcherParams& params);
+stereo_rig firmware_rig(const stereo::StereoCalibration& calibration);
+
+// Reads `bytes` of simulated memory at a CPU-view address; false if it is not memory.
+using MemoryReader = std::function<bool(std::uint64_t address, void* out, std::size_t bytes)>;
+
+// A left camera capture as the report needs it: the capture DMA's records, in order.
+struct LeftCapture {
+    std::uint64_t camera_frame = 0;
+    sc_core::sc_time vsync;
+};
+
+struct Evaluation {
+    nlohmann::ordered_json metrics;  // metrics["slam"]
+    std::string timeline_table;      // printed after the run
+};
+
+// Reads the report and the state store through `read` and compares them with `scene`'s ground truth:
+// a landmark's true point is the designed corner its creating pixel shows, else the world point
+// that pixel's ray hits, seen from the true pose of the keyframe that created it.
+// Writes the top-view plot to `plot_path` (PNG) when it is not empty.
+Evaluation evaluate(const MemoryReader& read, std::uint32_t report_address, const slam_params& params,
+                    const world::Scene& scene, const std::vector<LeftCapture>& left_captures,
+                    double frame_period_s, double simulated_s, const std::string& plot_path);
+
+}  // namespace rvp::slam
