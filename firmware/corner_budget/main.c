@@ -31,17 +31,7 @@ static uint8_t store[WIDTH * HEIGHT * 6u] RVP_DDR2;
 static int32_t maps[2][WIDTH * HEIGHT] RVP_DDR2;
 static rvp_harris_corner corners[2][CORNER_CAPACITY] RVP_DDR2;
 
-struct camera {
-    const char *name;
-    uintptr_t base;
-    uint32_t irq;
-    volatile uint32_t frames_done, dropped, errors, last_buffer;
-};
-
-static struct camera cameras[2] = {
-    {"cam_left", RVP_CAM_RX_LEFT_BASE, RVP_CAM_RX_LEFT_IRQ, 0, 0, 0, 0},
-    {"cam_right", RVP_CAM_RX_RIGHT_BASE, RVP_CAM_RX_RIGHT_IRQ, 0, 0, 0, 0},
-};
+static rvp_cam_rx_channel cameras[2] = RVP_CAM_RX_CHANNELS;
 
 struct result {
     uint32_t camera_frame, corners, cycles, stall_cycles;
@@ -50,16 +40,7 @@ static struct result results[FRAMES][2];
 
 static void on_frame(uint32_t source)
 {
-    struct camera *c = source == cameras[0].irq ? &cameras[0] : &cameras[1];
-    const uint32_t status = rvp_cam_rx_take_status(c->base);
-    if (status & CAM_RX_STATUS_DONE_MASK) {
-        c->last_buffer = rvp_cam_rx_read(c->base, CAM_RX_LAST_BUFFER);
-        c->frames_done++;
-    }
-    if (status & CAM_RX_STATUS_DROPPED_MASK)
-        c->dropped++;
-    if (status & CAM_RX_STATUS_ERROR_MASK)
-        c->errors++;
+    rvp_cam_rx_count_status(source == cameras[0].irq ? &cameras[0] : &cameras[1]);
 }
 
 static void on_harris(uint32_t source)
@@ -125,7 +106,7 @@ int main(void)
 
     rvp_harris_buffers buffers[2];
     for (unsigned i = 0; i < 2; ++i) {
-        struct camera *c = &cameras[i];
+        rvp_cam_rx_channel *c = &cameras[i];
         /* While the core reads one buffer the camera fills the next: the ring (cam_rx_*.buffers)
          * needs at least 2. */
         const unsigned ring_size = rvp_cam_rx_ring_size(c->base);
@@ -146,7 +127,7 @@ int main(void)
         frames_wanted = f + 1;
         wait_until(both_cameras_have_a_new_frame);
         for (unsigned i = 0; i < 2; ++i) {
-            struct camera *c = &cameras[i];
+            rvp_cam_rx_channel *c = &cameras[i];
             if (c->errors) {
                 printf("corner_budget: %s capture error\n", c->name);
                 return 5;

@@ -32,3 +32,16 @@ uint32_t rvp_cam_rx_take_status(uintptr_t base)
                      s & (CAM_RX_STATUS_DONE_MASK | CAM_RX_STATUS_DROPPED_MASK | CAM_RX_STATUS_ERROR_MASK));
     return s;
 }
+
+void rvp_cam_rx_count_status(rvp_cam_rx_channel *channel)
+{
+    const uint32_t status = rvp_cam_rx_take_status(channel->base);
+    if (status & CAM_RX_STATUS_DONE_MASK) {
+        channel->last_buffer = rvp_cam_rx_read(channel->base, CAM_RX_LAST_BUFFER);
+        channel->frames_done++;
+    }
+    if (status & CAM_RX_STATUS_DROPPED_MASK)
+        channel->dropped++;
+    if (status & CAM_RX_STATUS_ERROR_MASK)
+        channel->errors++;
+}

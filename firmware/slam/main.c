@@ -58,18 +58,7 @@ static rvp_odometry odometry;
 static uint64_t main_wfi_ns;
 static uint32_t keyframe_engine_cycles;
 
-struct camera {
-    const char *name;
-    uintptr_t base;
-    uint32_t irq;
-    unsigned bus;
-    volatile uint32_t frames_done, dropped, errors, last_buffer;
-};
-
-static struct camera cameras[2] = {
-    {"cam_left", RVP_CAM_RX_LEFT_BASE, RVP_CAM_RX_LEFT_IRQ, 0u, 0, 0, 0, 0},
-    {"cam_right", RVP_CAM_RX_RIGHT_BASE, RVP_CAM_RX_RIGHT_IRQ, 1u, 0, 0, 0, 0},
-};
+static rvp_cam_rx_channel cameras[2] = RVP_CAM_RX_CHANNELS;
 
 /* The keyframe cycle, advanced by the latch handler (IDLE -> ARMED -> CAPTURING) and by main
  * (CAPTURING -> PROCESSING -> IDLE). */
@@ -106,16 +95,7 @@ static void wait_until(bool (*ready)(void))
 
 static void on_frame(uint32_t source)
 {
-    struct camera *c = source == cameras[0].irq ? &cameras[0] : &cameras[1];
-    const uint32_t status = rvp_cam_rx_take_status(c->base);
-    if (status & CAM_RX_STATUS_DONE_MASK) {
-        c->last_buffer = rvp_cam_rx_read(c->base, CAM_RX_LAST_BUFFER);
-        c->frames_done++;
-    }
-    if (status & CAM_RX_STATUS_DROPPED_MASK)
-        c->dropped++;
-    if (status & CAM_RX_STATUS_ERROR_MASK)
-        c->errors++;
+    rvp_cam_rx_count_status(source == cameras[0].irq ? &cameras[0] : &cameras[1]);
 }
 
 static bool keyframe_due(void)
@@ -262,29 +242,29 @@ static int set_up_devices(void)
     rvp_interrupts_enable();
     for (unsigned i = 0; i < 2; ++i) {
         uint8_t pid = 0, ver = 0;
-        if (rvp_ov7720_probe(cameras[i].bus, &pid, &ver) != 0) {
+        if (rvp_ov7720_probe(cameras[i].sccb_bus, &pid, &ver) != 0) {
             fail(SLAM_ERR_CAMERA, (int32_t)i, "camera probe failed");
             return -1;
         }
     }
     /* A camera's frame timing starts at its reset. Right first, then left, back to back: the right
-     * camera's frames then start one SCCB write before the left's, so a capture armed at a left
-     * frame start takes the right frame of the same (next) stereo pair. */
+     * camera's frames then start 1.4 ms (one reset and its settling) before the left's, so a capture
+     * armed at a left frame start takes the right frame of the same (next) stereo pair. */
     for (int i = 1; i >= 0; --i) {
-        if (rvp_ov7720_reset(cameras[i].bus) != 0) {
+        if (rvp_ov7720_reset(cameras[i].sccb_bus) != 0) {
             fail(SLAM_ERR_CAMERA, i, "camera reset failed");
             return -1;
         }
     }
     for (int i = 1; i >= 0; --i) {
         uint32_t pclk = 0;
-        if (rvp_ov7720_configure_rgb555_vga(cameras[i].bus, p->xclk_hz, p->fps, false, &pclk) != 0) {
+        if (rvp_ov7720_configure_rgb555_vga(cameras[i].sccb_bus, p->xclk_hz, p->fps, false, &pclk) != 0) {
             fail(SLAM_ERR_CAMERA, i, "camera configuration failed");
             return -1;
         }
     }
     for (unsigned i = 0; i < 2; ++i) {
-        struct camera *c = &cameras[i];
+        rvp_cam_rx_channel *c = &cameras[i];
         const unsigned ring_size = rvp_cam_rx_ring_size(c->base);
         const void *ring[RVP_CAM_RX_MAX_BUFFERS];
         for (unsigned b = 0; b < ring_size && b < RVP_CAM_RX_MAX_BUFFERS; ++b)

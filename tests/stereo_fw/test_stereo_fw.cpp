@@ -21,6 +21,7 @@
 #include "stereo/ref/stereo_matcher.h"
 #include "stereo/ref/triangulation.h"
 #include "vp/world/renderer.h"
+#include "vp/slam/firmware_structs.h"
 #include "vp/world/scene.h"
 
 extern "C" {
@@ -55,44 +56,6 @@ std::vector<stereo_corner> corner_list(const std::vector<stereo::Corner>& corner
     return out;
 }
 
-stereo_match_params firmware_params(const stereo::MatcherParams& p) {
-    stereo_match_params f;
-    f.vertical_tolerance = p.vertical_tolerance;
-    f.vertical_mode = p.vertical_mode == stereo::VerticalToleranceMode::Band ? STEREO_BAND : STEREO_PLUS_MINUS;
-    f.max_disparity = p.max_disparity;
-    f.window = p.window;
-    f.intensity = p.intensity == stereo::Intensity::Luminance ? STEREO_LUMINANCE
-                  : p.intensity == stereo::Intensity::SumRgb  ? STEREO_SUM_RGB
-                                                              : STEREO_GREEN;
-    f.scale = p.scale == stereo::IntensityScale::EightBit ? STEREO_8BIT : STEREO_5BIT;
-    f.c = static_cast<stereo_real>(p.c);
-    f.neighbour_radius = p.neighbour_radius;
-    f.label_tolerance = p.label_tolerance;
-    f.a = static_cast<stereo_real>(p.a);
-    f.b = static_cast<stereo_real>(p.b);
-    f.accept = static_cast<stereo_real>(p.accept);
-    f.iterations = p.iterations;
-    f.uniqueness = p.uniqueness ? 1 : 0;
-    f.epipolar_limit = static_cast<stereo_real>(p.epipolar_limit);
-    return f;
-}
-
-// The firmware rig from the reference's own float rig, so both start from the same floats.
-stereo_rig firmware_rig(const stereo::StereoCalibration& calibration) {
-    const stereo::Rig<float> r = stereo::make_rig<float>(calibration);
-    auto camera = [](const stereo::Camera<float>& c) {
-        return stereo_camera{c.fx, c.fy, c.cx, c.cy, c.skew, c.k1, c.k2, c.p1, c.p2, c.k3};
-    };
-    stereo_rig rig;
-    rig.left = camera(r.left);
-    rig.right = camera(r.right);
-    for (int i = 0; i < 3; ++i) {
-        for (int k = 0; k < 3; ++k) rig.r_transposed[3 * i + k] = r.R_transposed(i, k);
-        rig.right_centre[i] = r.right_centre(i);
-    }
-    return rig;
-}
-
 struct FirmwareRun {
     int status = 0;
     std::vector<stereo_match> matches;
@@ -113,9 +76,9 @@ FirmwareRun run_firmware(const Image555& left, const Image555& right, const std:
     const stereo_frame lf{lb.data(), static_cast<std::uint16_t>(left.width), static_cast<std::uint16_t>(left.height)};
     const stereo_frame rf{rb.data(), static_cast<std::uint16_t>(right.width), static_cast<std::uint16_t>(right.height)};
     const std::vector<stereo_corner> l = corner_list(lc), r = corner_list(rc);
-    const stereo_match_params p = firmware_params(params);
+    const stereo_match_params p = slam::firmware_matcher_params(params);
     stereo_rig rig{};
-    if (calibration) rig = firmware_rig(*calibration);
+    if (calibration) rig = slam::firmware_rig(*calibration);
     FirmwareRun run;
     run.matches.resize(std::max<std::size_t>(1, l.size()));
     const auto t0 = Clock::now();
@@ -288,7 +251,7 @@ struct TriangulationStats {
 void compare_triangulation(const stereo::StereoCalibration& calibration, const std::vector<stereo::Corner>& lc,
                            const std::vector<stereo::Corner>& rc, const std::vector<stereo::Match>& matches,
                            TriangulationStats& stats) {
-    const stereo_rig rig = firmware_rig(calibration);
+    const stereo_rig rig = slam::firmware_rig(calibration);
     const stereo::Rig<float> rig_f = stereo::make_rig<float>(calibration);
     const stereo::Rig<double> rig_d = stereo::make_rig<double>(calibration);
     for (const auto& m : matches) {
@@ -375,7 +338,7 @@ TEST(StereoFw, CornerRecordIsTheHarrisCoreLayout) {
 TEST(StereoFw, DefaultsAreTheReferenceDefaults) {
     stereo_match_params d;
     stereo_match_params_default(&d);
-    const stereo_match_params r = firmware_params(stereo::MatcherParams{});
+    const stereo_match_params r = slam::firmware_matcher_params(stereo::MatcherParams{});
     EXPECT_EQ(d.vertical_tolerance, r.vertical_tolerance);
     EXPECT_EQ(d.vertical_mode, r.vertical_mode);
     EXPECT_EQ(d.max_disparity, r.max_disparity);

@@ -219,13 +219,39 @@ CornerLatencyReport Soc::corner_latency() const {
     return build_corner_latency(captures, harris.runs());
 }
 
+namespace {
+// Block RAM of the XC5VLX50 (peripherals.md 4.6) and what the cores use besides the EKF store, from
+// their Yosys runs: scripts/synth-harris (58 RAMB18, rtl/harris/README.md), scripts/synth-ekf (6
+// RAMB18 for the engine's pht and K, rtl/ekf/README.md). Two RAMB18 make a RAMB36.
+constexpr int kDeviceRamb36 = 48;
+constexpr int kHarrisRamb36 = 29;
+constexpr int kEkfEngineRamb36 = 3;
+
+// With the EKF store on chip (ekf.sigma = bram): does the design still fit the FPGA's block RAM?
+nlohmann::ordered_json block_ram_budget(const nlohmann::ordered_json& ekf) {
+    if (!ekf.contains("ramb36_needed")) return nullptr;
+    const int store = ekf["ramb36_needed"].get<int>();
+    const int total = store + kHarrisRamb36 + kEkfEngineRamb36;
+    nlohmann::ordered_json budget = {{"device_ramb36", kDeviceRamb36},    {"harris_ramb36", kHarrisRamb36},
+                                     {"ekf_engine_ramb36", kEkfEngineRamb36}, {"ekf_store_ramb36", store},
+                                     {"total_ramb36", total},             {"fits", total <= kDeviceRamb36}};
+    if (total > kDeviceRamb36)
+        budget["warning"] = "ekf.sigma = bram needs " + std::to_string(total) + " RAMB36 with the Harris core; the "
+                            "XC5VLX50 has " + std::to_string(kDeviceRamb36) +
+                            ": fewer landmarks (ekf.max_landmarks) or ekf.sigma = ddr2";
+    return budget;
+}
+}  // namespace
+
 nlohmann::ordered_json Soc::metrics() const {
+    const nlohmann::ordered_json ekf_metrics = ekf.metrics();
     return {{"cpu", cpu.metrics()},     {"bus", bus.metrics()},     {"bram", bram.metrics()},
             {"ddr2", ddr2.metrics()},   {"clint", clint.metrics()}, {"plic", plic.metrics()},
             {"uart", uart.metrics()},   {"simctl", simctl.metrics()}, {"sccb", sccb.metrics()},
             {"cam_left", cam_left.metrics()}, {"cam_right", cam_right.metrics()},
             {"cam_rx_left", cam_rx_left.metrics()}, {"cam_rx_right", cam_rx_right.metrics()},
-            {"harris", harris.metrics()}, {"encoders", encoders.metrics()}, {"ekf", ekf.metrics()}};
+            {"harris", harris.metrics()}, {"encoders", encoders.metrics()}, {"ekf", ekf_metrics},
+            {"fpga_block_ram", block_ram_budget(ekf_metrics)}};
 }
 
 }  // namespace rvp

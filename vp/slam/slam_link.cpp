@@ -15,6 +15,7 @@
 #include "stereo/ref/stereo_keys.h"
 #include "stereo/ref/triangulation.h"
 #include "vp/replay/replay.h"
+#include "vp/slam/firmware_structs.h"
 #include "vp/slam/top_view.h"
 
 namespace rvp::slam {
@@ -116,43 +117,6 @@ config::ModelSpec slam_config_spec() {
         {"camera_fps", Kind::Integer, "30", "1", "60", {}, "frame rate the firmware programs the cameras for"},
     };
     return spec;
-}
-
-stereo_match_params firmware_matcher_params(const stereo::MatcherParams& p) {
-    stereo_match_params f{};
-    f.vertical_tolerance = p.vertical_tolerance;
-    f.vertical_mode = p.vertical_mode == stereo::VerticalToleranceMode::Band ? STEREO_BAND : STEREO_PLUS_MINUS;
-    f.max_disparity = p.max_disparity;
-    f.window = p.window;
-    f.intensity = p.intensity == stereo::Intensity::Luminance ? STEREO_LUMINANCE
-                  : p.intensity == stereo::Intensity::SumRgb  ? STEREO_SUM_RGB
-                                                              : STEREO_GREEN;
-    f.scale = p.scale == stereo::IntensityScale::EightBit ? STEREO_8BIT : STEREO_5BIT;
-    f.c = static_cast<stereo_real>(p.c);
-    f.neighbour_radius = p.neighbour_radius;
-    f.label_tolerance = p.label_tolerance;
-    f.a = static_cast<stereo_real>(p.a);
-    f.b = static_cast<stereo_real>(p.b);
-    f.accept = static_cast<stereo_real>(p.accept);
-    f.iterations = p.iterations;
-    f.uniqueness = p.uniqueness ? 1 : 0;
-    f.epipolar_limit = static_cast<stereo_real>(p.epipolar_limit);
-    return f;
-}
-
-stereo_rig firmware_rig(const stereo::StereoCalibration& calibration) {
-    const stereo::Rig<float> r = stereo::make_rig<float>(calibration);
-    auto camera = [](const stereo::Camera<float>& c) {
-        return stereo_camera{c.fx, c.fy, c.cx, c.cy, c.skew, c.k1, c.k2, c.p1, c.p2, c.k3};
-    };
-    stereo_rig rig{};
-    rig.left = camera(r.left);
-    rig.right = camera(r.right);
-    for (int i = 0; i < 3; ++i) {
-        for (int k = 0; k < 3; ++k) rig.r_transposed[3 * i + k] = r.R_transposed(i, k);
-        rig.right_centre[i] = r.right_centre(i);
-    }
-    return rig;
 }
 
 slam_params make_params(const config::Settings& settings, const world::Scene& scene) {

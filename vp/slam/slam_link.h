@@ -15,8 +15,6 @@
 #include <systemc>
 
 #include "slam_shared.h"
-#include "stereo/ref/calibration.h"
-#include "stereo/ref/stereo_matcher.h"
 #include "vp/config/config.h"
 #include "vp/world/scene.h"
 
@@ -29,11 +27,6 @@ config::ModelSpec slam_config_spec();
 // firmware cannot take (ekf.max_landmarks above SLAM_MAX_LANDMARKS, ekf.landmark_init other than
 // inverse_jacobian, a frame size other than the cameras').
 slam_params make_params(const config::Settings& settings, const world::Scene& scene);
-
-// The firmware's forms of the matcher's keys and of the calibration: the floats of the reference's
-// own float rig (stereo::make_rig<float>), so firmware and reference start from the same numbers.
-stereo_match_params firmware_matcher_params(const stereo::MatcherParams& params);
-stereo_rig firmware_rig(const stereo::StereoCalibration& calibration);
 
 // Reads `bytes` of simulated memory at a CPU-view address; false if it is not memory.
 using MemoryReader = std::function<bool(std::uint64_t address, void* out, std::size_t bytes)>;

@@ -1,0 +1,53 @@
+// The firmware's C forms of the matcher's keys and of the calibration (firmware/stereo). Inline, so
+// each translation unit converts to its own stereo_real: the VP and the float tests to float, the
+// firmware matcher's double test build (STEREO_REAL_DOUBLE) to double.
+#pragma once
+
+#include "stereo/ref/calibration.h"
+#include "stereo/ref/stereo_matcher.h"
+#include "stereo/ref/triangulation.h"
+#include "stereo_match.h"
+#include "triangulate.h"
+
+namespace rvp::slam {
+
+// The rig is the reference's own float rig (stereo::make_rig<float>), so firmware and reference
+// start from the same numbers.
+inline stereo_match_params firmware_matcher_params(const stereo::MatcherParams& p) {
+    stereo_match_params f{};
+    f.vertical_tolerance = p.vertical_tolerance;
+    f.vertical_mode = p.vertical_mode == stereo::VerticalToleranceMode::Band ? STEREO_BAND : STEREO_PLUS_MINUS;
+    f.max_disparity = p.max_disparity;
+    f.window = p.window;
+    f.intensity = p.intensity == stereo::Intensity::Luminance ? STEREO_LUMINANCE
+                  : p.intensity == stereo::Intensity::SumRgb  ? STEREO_SUM_RGB
+                                                              : STEREO_GREEN;
+    f.scale = p.scale == stereo::IntensityScale::EightBit ? STEREO_8BIT : STEREO_5BIT;
+    f.c = static_cast<stereo_real>(p.c);
+    f.neighbour_radius = p.neighbour_radius;
+    f.label_tolerance = p.label_tolerance;
+    f.a = static_cast<stereo_real>(p.a);
+    f.b = static_cast<stereo_real>(p.b);
+    f.accept = static_cast<stereo_real>(p.accept);
+    f.iterations = p.iterations;
+    f.uniqueness = p.uniqueness ? 1 : 0;
+    f.epipolar_limit = static_cast<stereo_real>(p.epipolar_limit);
+    return f;
+}
+
+inline stereo_rig firmware_rig(const stereo::StereoCalibration& calibration) {
+    const stereo::Rig<float> r = stereo::make_rig<float>(calibration);
+    auto camera = [](const stereo::Camera<float>& c) {
+        return stereo_camera{c.fx, c.fy, c.cx, c.cy, c.skew, c.k1, c.k2, c.p1, c.p2, c.k3};
+    };
+    stereo_rig rig{};
+    rig.left = camera(r.left);
+    rig.right = camera(r.right);
+    for (int i = 0; i < 3; ++i) {
+        for (int k = 0; k < 3; ++k) rig.r_transposed[3 * i + k] = r.R_transposed(i, k);
+        rig.right_centre[i] = r.right_centre(i);
+    }
+    return rig;
+}
+
+}  // namespace rvp::slam
