@@ -98,16 +98,12 @@ WorldRenderer::WorldRenderer(std::shared_ptr<const world::Scene> scene, std::uin
 WorldRenderer::~WorldRenderer() = default;
 
 const Image555& WorldRenderer::view(bool left, std::uint64_t index, const sc_core::sc_time& start) {
-    const std::uint64_t key = start.value();
-    auto it = cache_.find(key);
-    if (it == cache_.end()) {
-        // Keep only recent frame times: both cameras ask within one frame period of each other.
-        while (cache_.size() >= 4) cache_.erase(cache_.begin());
-        const world::StereoFrame pair = renderer_->render_pair(scene_->trajectory.pose_at(start.to_seconds()), index);
-        ++renders_;
-        it = cache_.emplace(key, std::make_pair(pair.left, pair.right)).first;
-    }
-    return left ? it->second.first : it->second.second;
+    // Each camera sees the world at its own VSYNC: the two free-running cameras' frames start apart.
+    Image555& image = latest_[left ? 0 : 1];
+    image = renderer_->render(scene_->trajectory.pose_at(start.to_seconds()), left ? world::Side::Left : world::Side::Right,
+                              index);
+    ++renders_;
+    return image;
 }
 
 }  // namespace rvp

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cstdint>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,8 +54,8 @@ private:
     std::vector<Image555> images_;
 };
 
-// The scenario's rendered world, shared by both cameras: Renderer::render_pair at the trajectory
-// time of the frame's VSYNC, rendered once per frame time and handed out per side.
+// The scenario's rendered world, shared by both cameras: each camera's view rendered at the
+// trajectory time of its frame's VSYNC. A frame's picture stays valid until the same camera's next.
 class WorldRenderer {
 public:
     WorldRenderer(std::shared_ptr<const world::Scene> scene, std::uint64_t seed);
@@ -66,8 +65,7 @@ public:
 private:
     std::shared_ptr<const world::Scene> scene_;
     std::unique_ptr<world::Renderer> renderer_;
-    // The latest pair per frame time, so the second camera of the same frame reuses the first's.
-    std::map<std::uint64_t, std::pair<Image555, Image555>> cache_;
+    Image555 latest_[2];  // left, right
     std::uint64_t renders_ = 0;
 };
 

@@ -239,7 +239,8 @@ int run(const RunOptions& options) {
     report["host"] = {{"wall_time_s", wall},
                       {"speed_ratio", wall > 0 ? simulated / wall : 0.0},
                       {"mips", wall > 0 ? static_cast<double>(instructions) / wall / 1e6 : 0.0},
-                      {"harris", soc->harris.host_metrics()}};
+                      {"harris", soc->harris.host_metrics()},
+                      {"ekf", soc->ekf.host_metrics()}};
 
     std::ofstream file(out / "report.json");
     if (!file) {
