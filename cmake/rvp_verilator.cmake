@@ -1,10 +1,13 @@
 # Verilator support shared by every RTL core.
 #
 #   include(rvp_verilator)           # from CMake: defines rvp_verilator_runtime and rvp_verilate()
-#   rvp_verilate(<lib> TOP <module> SOURCES <.v ...> [VERILATOR_ARGS <arg ...>])
+#   rvp_verilate(<lib> TOP <module> SOURCES <.v ...> [PREFIX <class>] [TRACE_FST] [VERILATOR_ARGS <arg ...>])
 #
 # rvp_verilate runs `verilator --cc` into the build tree (no --threads, no --trace) and compiles the
-# generated C++ into the static library <lib>, whose public include directory holds V<module>.h.
+# generated C++ into the static library <lib>, whose public include directory holds V<module>.h
+# (or <class>.h with PREFIX). TRACE_FST makes the waveform variant: `--trace-fst`, linked with
+# rvp_verilator_fst_runtime (VerilatedFstC); give it its own PREFIX so both variants of a core can
+# live in one executable and normal runs keep the untraced model, which pays nothing for tracing.
 # Every such library links the one runtime library rvp_verilator_runtime, so verilated.cpp is
 # compiled once per build, not once per core. Verilator's output file names carry hashes, so the
 # command also writes one <lib>_all.cpp that includes them all (what Verilator's own makefile does
@@ -50,12 +53,29 @@ if(NOT TARGET rvp_verilator_runtime)
   set_target_properties(rvp_verilator_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()
 
+# The FST writer (Verilator's copy of GTKWave's fstapi) for the TRACE_FST variants; it compresses
+# with zlib. verilated.cpp does not depend on VM_TRACE, so the one runtime above serves both variants.
+if(NOT TARGET rvp_verilator_fst_runtime)
+  find_package(ZLIB REQUIRED)
+  add_library(rvp_verilator_fst_runtime STATIC ${RVP_VERILATOR_ROOT}/include/verilated_fst_c.cpp)
+  target_link_libraries(rvp_verilator_fst_runtime PUBLIC rvp_verilator_runtime ZLIB::ZLIB)
+  target_compile_options(rvp_verilator_fst_runtime PRIVATE -w)
+  set_target_properties(rvp_verilator_fst_runtime PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
+
 function(rvp_verilate lib)
-  cmake_parse_arguments(ARG "" "TOP" "SOURCES;VERILATOR_ARGS" ${ARGN})
+  cmake_parse_arguments(ARG "TRACE_FST" "TOP;PREFIX" "SOURCES;VERILATOR_ARGS" ${ARGN})
   if(NOT ARG_TOP OR NOT ARG_SOURCES)
     message(FATAL_ERROR "rvp_verilate(${lib}): TOP <module> and SOURCES <files> are required")
   endif()
   set(prefix V${ARG_TOP})
+  if(ARG_PREFIX)
+    set(prefix ${ARG_PREFIX})
+  endif()
+  set(trace_args "")
+  if(ARG_TRACE_FST)
+    set(trace_args --trace-fst)
+  endif()
   set(mdir ${CMAKE_CURRENT_BINARY_DIR}/${lib}_verilated)
   set(all_cpp ${mdir}/${lib}_all.cpp)
   set(sources "")
@@ -68,7 +88,7 @@ function(rvp_verilate lib)
     # A clean directory each time: stale hashed files from an older run must not be included.
     COMMAND ${CMAKE_COMMAND} -E rm -rf ${mdir}
     COMMAND ${RVP_VERILATOR_EXECUTABLE} --cc -Wall -O3 --top-module ${ARG_TOP} --prefix ${prefix}
-            --Mdir ${mdir} ${ARG_VERILATOR_ARGS} ${sources}
+            --Mdir ${mdir} ${trace_args} ${ARG_VERILATOR_ARGS} ${sources}
     COMMAND ${CMAKE_COMMAND} -DMDIR=${mdir} -DPREFIX=${prefix} -DOUT=${all_cpp}
             -P ${RVP_VERILATOR_SCRIPT}
     DEPENDS ${sources} ${RVP_VERILATOR_SCRIPT}
@@ -77,6 +97,9 @@ function(rvp_verilate lib)
   add_library(${lib} STATIC ${all_cpp})
   target_include_directories(${lib} SYSTEM PUBLIC ${mdir})
   target_link_libraries(${lib} PUBLIC rvp_verilator_runtime)
+  if(ARG_TRACE_FST)
+    target_link_libraries(${lib} PUBLIC rvp_verilator_fst_runtime)
+  endif()
   # Verilator 5.006's output for harris_core compiles clean under -Wall -Wextra -Werror, so no
   # warning is switched off; should a later core need it, add the -Wno-... to ${all_cpp} only.
   set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,4 +1,6 @@
 add_subdirectory(world)
+add_subdirectory(report)
+add_subdirectory(trace)
 
 add_library(rvp_scenario STATIC scenario/scenario.cpp)
 target_include_directories(rvp_scenario PUBLIC ${CMAKE_SOURCE_DIR})
@@ -16,6 +18,6 @@ add_library(rvp_slam_link STATIC slam/slam_link.cpp slam/top_view.cpp)
 target_include_directories(rvp_slam_link PUBLIC ${CMAKE_SOURCE_DIR}/firmware/slam ${CMAKE_SOURCE_DIR}/firmware/stereo)
 target_link_libraries(rvp_slam_link PUBLIC rvp_replay rvp_ekf_engine rvp_world fmt::fmt ${OpenCV_LIBS} PkgConfig::SystemC)
 
-add_executable(robot-vp cli/main.cpp cli/commands.cpp cli/ddr2_trace.cpp)
-target_link_libraries(robot-vp PRIVATE rvp_platform rvp_scenario rvp_replay rvp_slam_link rvp_gdb CLI11::CLI11 fmt::fmt)
+add_executable(robot-vp cli/main.cpp cli/commands.cpp cli/ddr2_trace.cpp cli/trace_attach.cpp)
+target_link_libraries(robot-vp PRIVATE rvp_platform rvp_scenario rvp_replay rvp_slam_link rvp_html_report rvp_gdb CLI11::CLI11 fmt::fmt rvp_trace)
 target_compile_definitions(robot-vp PRIVATE RVP_DEFAULT_FIRMWARE_DIR="${RVP_FIRMWARE_DIR}")

@@ -307,6 +307,14 @@ static int32_t find_corners(unsigned i)
     return (int32_t)(count < CORNER_CAPACITY ? count : CORNER_CAPACITY);
 }
 
+/* A keyframe stage ends: its time for the record, and the next stage's phase marker for the VP's
+ * trace (simctl MARK; 0 ends the keyframe). */
+static uint64_t stage_done(uint32_t next_phase)
+{
+    rvp_simctl_mark(next_phase);
+    return rvp_simctl_time_ns();
+}
+
 /* Matches and triangulates; returns the observation count (0 when the matcher refused). */
 static uint32_t observe(const uint32_t corner_count[2], struct slam_frame_record *rec)
 {
@@ -320,12 +328,12 @@ static uint32_t observe(const uint32_t corner_count[2], struct slam_frame_record
     const int status = stereo_match_corners(&left, &right, (const struct stereo_corner *)corners[0], corner_count[0],
                                             (const struct stereo_corner *)corners[1], corner_count[1], &p->matcher,
                                             &p->rig, &match_workspace, matches, MAX_OBSERVATIONS, &result);
-    rec->t_matched_ns = rvp_simctl_time_ns();
+    rec->t_matched_ns = stage_done(SLAM_PHASE_TRIANGULATE);
     if (status != STEREO_OK) {
         slam_report.matcher_failures++;
         printf("slam: keyframe %lu: matcher: %s\n", (unsigned long)slam_report.keyframes,
                stereo_match_status_text(status));
-        rec->t_triangulated_ns = rvp_simctl_time_ns();
+        rec->t_triangulated_ns = stage_done(SLAM_PHASE_PREDICT);
         return 0;
     }
     rec->matches = result.count;
@@ -345,7 +353,7 @@ static uint32_t observe(const uint32_t corner_count[2], struct slam_frame_record
         observation_match[count] = m;
         count++;
     }
-    rec->t_triangulated_ns = rvp_simctl_time_ns();
+    rec->t_triangulated_ns = stage_done(SLAM_PHASE_PREDICT);
     return count;
 }
 
@@ -356,7 +364,7 @@ static int process_keyframe(void)
     struct slam_frame_record scratch;
     struct slam_frame_record *rec = k < SLAM_MAX_FRAMES ? &slam_report.frames[k] : &scratch;
     memset(rec, 0, sizeof *rec);
-    rec->t_captured_ns = rvp_simctl_time_ns();
+    rec->t_captured_ns = stage_done(SLAM_PHASE_HARRIS);
     rec->left_frame = rvp_cam_rx_read(cameras[0].base, CAM_RX_FRAME_COUNT);
     rec->right_frame = rvp_cam_rx_read(cameras[1].base, CAM_RX_FRAME_COUNT);
     rec->u_r = kf_motion.u_r;
@@ -380,7 +388,7 @@ static int process_keyframe(void)
         slam_report.capture_drops++;
         for (unsigned i = 0; i < 2; ++i)
             rvp_cam_rx_stop(cameras[i].base);
-        rec->t_corners_ns = rec->t_matched_ns = rec->t_triangulated_ns = rvp_simctl_time_ns();
+        rec->t_corners_ns = rec->t_matched_ns = rec->t_triangulated_ns = stage_done(SLAM_PHASE_PREDICT);
     } else {
         uint32_t corner_count[2];
         for (unsigned i = 0; i < 2; ++i) {
@@ -391,7 +399,7 @@ static int process_keyframe(void)
         }
         rec->corners_left = corner_count[0];
         rec->corners_right = corner_count[1];
-        rec->t_corners_ns = rvp_simctl_time_ns();
+        rec->t_corners_ns = stage_done(SLAM_PHASE_MATCH);
         count = observe(corner_count, rec);
     }
     rec->observations = count;
@@ -400,14 +408,14 @@ static int process_keyframe(void)
         fail(SLAM_ERR_ENGINE, (int32_t)rvp_ekf_engine_error_addr(), "EKF predict failed");
         return -1;
     }
-    rec->t_predicted_ns = rvp_simctl_time_ns();
+    rec->t_predicted_ns = stage_done(SLAM_PHASE_UPDATE);
     const struct ekf_slam_stats before = ekf.stats;
     const int status = ekf_slam_update(&ekf, observations, count, outcomes, NULL);
     if (status != EKF_SLAM_OK) {
         fail(SLAM_ERR_ENGINE, (int32_t)rvp_ekf_engine_error_addr(), "EKF update failed");
         return -1;
     }
-    rec->t_updated_ns = rvp_simctl_time_ns();
+    rec->t_updated_ns = stage_done(0u);
 
     rec->matched = ekf.stats.matched - before.matched;
     rec->added = ekf.stats.added - before.added;

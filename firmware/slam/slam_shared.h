@@ -94,6 +94,16 @@ struct slam_report {
     struct slam_landmark_record landmarks[SLAM_MAX_LANDMARKS];
 };
 
+/* Keyframe stages as the firmware marks them in simctl's MARK register (trace track
+ * firmware/phases: "phase N" from one mark to the next; 0 ends the keyframe). */
+enum slam_phase {
+    SLAM_PHASE_HARRIS = 1,      /* both frames captured: Harris left, then right */
+    SLAM_PHASE_MATCH = 2,
+    SLAM_PHASE_TRIANGULATE = 3,
+    SLAM_PHASE_PREDICT = 4,
+    SLAM_PHASE_UPDATE = 5
+};
+
 enum slam_error {
     SLAM_ERR_PARAMS = -1,      /* slam_params not filled or out of range */
     SLAM_ERR_CAMERA = -2,      /* probe, configuration or capture failed */

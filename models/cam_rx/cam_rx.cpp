@@ -194,6 +194,11 @@ void CamRx::fault(ErrorCode code, std::uint64_t address, const std::string& why,
     registers.value(CTRL) &= ~CTRL_ENABLE;
     error_ = true;
     records_[seq].outcome = CaptureRecord::Outcome::Error;
+    if (tracer_)
+        tracer_->instant(trace_frames_, "error", sc_core::sc_time_stamp())
+            .arg("frame", records_[seq].camera_frame)
+            .arg("code", static_cast<unsigned>(code))
+            .arg_hex("address", address);
     aborted_seq_ = seq;
     if (seq == capture_seq_) capturing_ = false;
     log::error(basename(), "capture fault at " + hex(address) + ": " + why + "; capture stopped (STATUS.ERROR)");
@@ -211,6 +216,11 @@ void CamRx::drop(const std::string& why) {
     // The dropped frame's buffer is reused by the next frame, unless that one has begun already.
     if (seq == records_.size() - 1) next_buffer_ = rec.buffer;
     log::warning(basename(), "camera frame " + std::to_string(rec.camera_frame) + " dropped: " + why);
+    if (tracer_)
+        tracer_->span(trace_frames_, "dropped", rec.frame_start, sc_core::sc_time_stamp())
+            .arg("frame", rec.camera_frame)
+            .arg("buffer", rec.buffer)
+            .arg("why", why);
     update_irq();
 }
 
@@ -224,6 +234,14 @@ void CamRx::finish_frame(const sc_core::sc_time&) {
     registers.value(FRAME_BYTES) = static_cast<std::uint32_t>(rec.bytes);
     sticky_ |= STATUS_DONE;
     update_irq();
+    if (tracer_)  // VSYNC to the frame's last write in DDR2
+        tracer_->span(trace_frames_, "capture", rec.frame_start, rec.last_write_done)
+            .arg("frame", rec.camera_frame)
+            .arg("buffer", rec.buffer)
+            .arg_hex("address", rec.address)
+            .arg("bytes", rec.bytes)
+            .arg("bursts", rec.bursts)
+            .arg_us("write_wait_us", rec.write_wait);
 }
 
 void CamRx::worker() {
@@ -275,6 +293,7 @@ void CamRx::worker() {
         ++rec.bursts;
         ++bursts_;
         bytes_written_ += length;
+        if (trace_bursts_) tracer_->span(trace_bursts_track_, "burst", issue, done).arg_hex("address", address);
         // Bytes arriving before `done` belong to lines the camera announces by then.
         if (done > horizon_) sync_to(done);
         const std::uint64_t held = fifo_bytes_at(done);
@@ -286,6 +305,15 @@ void CamRx::worker() {
         }
         queue_.pop_front();
     }
+}
+
+void CamRx::set_tracer(trace::Tracer* tracer) {
+    tracer_ = tracer;
+    // Command level: at transaction level the DDR2 track of this initiator shows the same writes.
+    trace_bursts_ = tracer_ && tracer_->at(trace::Level::Command);
+    if (!tracer_) return;
+    trace_frames_ = tracer_->track(basename(), "frames");
+    if (trace_bursts_) trace_bursts_track_ = tracer_->track(basename(), "bursts");
 }
 
 nlohmann::ordered_json CamRx::metrics() const {

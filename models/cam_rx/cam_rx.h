@@ -24,6 +24,7 @@
 
 #include "common/register_device.h"
 #include "ov7720/dvp_sink.h"
+#include "vp/trace/tracer.h"
 #include "vp/config/config.h"
 
 namespace rvp {
@@ -69,6 +70,9 @@ public:
 
     const std::vector<CaptureRecord>& records() const { return records_; }
     nlohmann::ordered_json metrics() const;
+    // Timeline trace: captured, dropped and failed frames (frame level), write bursts (command
+    // level); nullptr = off. Before sc_start.
+    void set_tracer(trace::Tracer* tracer);
 
 private:
     struct Burst {
@@ -109,6 +113,10 @@ private:
     std::uint64_t frames_done_ = 0, frames_dropped_ = 0, frames_skipped_ = 0, errors_ = 0, bytes_written_ = 0,
                   bursts_ = 0;
     std::uint64_t max_fifo_bytes_ = 0;
+
+    trace::Tracer* tracer_ = nullptr;
+    bool trace_bursts_ = false;
+    trace::Track trace_frames_, trace_bursts_track_;
 };
 
 }  // namespace rvp

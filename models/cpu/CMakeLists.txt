@@ -13,3 +13,5 @@ target_link_libraries(rvp_cpu PUBLIC rvp_model_common rvp_config PkgConfig::Syst
 if(TARGET rvp_fpu32)
   target_link_libraries(rvp_cpu PUBLIC rvp_fpu32)
 endif()
+# Timeline trace hooks (vp/trace): a null tracer when tracing is off.
+target_link_libraries(rvp_cpu PUBLIC rvp_trace)

@@ -209,6 +209,16 @@ void Cpu::reset(std::uint32_t pc) {
 
 void Cpu::attach_debugger(Debugger* debugger) { debugger_ = debugger; }
 
+void Cpu::set_tracer(trace::Tracer* tracer) {
+    tracer_ = tracer;
+    if (!tracer_) return;
+    trace_track_ = tracer_->track(basename(), "busy / wfi");
+    trace_since_ = sc_core::sc_time_stamp();
+    tracer_->at_finish([this](const sc_core::sc_time& end) {
+        tracer_->span(trace_track_, trace_in_wfi_ ? "wfi" : "busy", trace_since_, end);
+    });
+}
+
 // ---------------------------------------------------------------------------------------------------
 // Time
 
@@ -256,6 +266,11 @@ void Cpu::sync() {
 void Cpu::wait_for_interrupt() {
     sync();
     const std::uint64_t start = now_ticks();
+    if (tracer_) {
+        tracer_->span(trace_track_, "busy", trace_since_, time_from_ticks(start));
+        trace_since_ = time_from_ticks(start);
+        trace_in_wfi_ = true;
+    }
     while ((mip_ & mie_) == 0 && !stopped_ && !run_.stopped()) {
         if (debugger_) {
             // Keep Ctrl-C working while the firmware sleeps.
@@ -271,6 +286,11 @@ void Cpu::wait_for_interrupt() {
     wfi_ticks_ += now_ticks() - start;
     start_quantum(now_ticks());
     in_wfi_ = false;
+    if (tracer_ && !run_.stopped()) {
+        tracer_->span(trace_track_, "wfi", trace_since_, time_from_ticks(now_ticks()));
+        trace_since_ = time_from_ticks(now_ticks());
+        trace_in_wfi_ = false;
+    }
 }
 
 void Cpu::set_irq(unsigned mip_bit, bool level) {
@@ -450,6 +470,10 @@ void Cpu::take_interrupt() {
     else mcause = cause::kMachineTimerInterrupt;
     current_ = nullptr;
     take_trap(mcause, 0);
+    if (tracer_ && !stopped_)  // at the CPU's own time, which runs ahead of SystemC's
+        tracer_->instant(trace_track_, trap_cause_name(mcause), time_from_ticks(sync_base_ticks_ + local_cycles_ * period_ticks_))
+            .arg_hex("mcause", mcause)
+            .arg_hex("mepc", mepc_);
 }
 
 // ---------------------------------------------------------------------------------------------------

@@ -19,6 +19,7 @@
 #include "cpu/debug.h"
 #include "cpu/decode.h"
 #include "vp/config/config.h"
+#include "vp/trace/tracer.h"
 
 namespace rvp {
 
@@ -64,6 +65,8 @@ public:
     void reset(std::uint32_t pc);
     // GDB stub; nullptr = none (the fast path without debug checks).
     void attach_debugger(Debugger* debugger);
+    // Timeline trace (frame level): busy and WFI spans, taken interrupts; nullptr = off. Before sc_start.
+    void set_tracer(trace::Tracer* tracer);
 
     nlohmann::ordered_json metrics() const;
     // The unhandled-trap report (empty when none happened), as printed to stderr.
@@ -217,6 +220,12 @@ private:
     std::uint64_t traps_ = 0, interrupts_ = 0, bus_transactions_ = 0, stall_cycles_ = 0;
     std::uint64_t wfi_ticks_ = 0, code_flushes_ = 0, dmi_grants_ = 0, dmi_invalidations_ = 0;
     std::string trap_report_;
+
+    // Tracing (null: off). Busy runs from the last wake-up (or the start) to the next WFI.
+    trace::Tracer* tracer_ = nullptr;
+    trace::Track trace_track_;
+    sc_core::sc_time trace_since_;  // start of the open busy or WFI span
+    bool trace_in_wfi_ = false;
 };
 
 }  // namespace rvp

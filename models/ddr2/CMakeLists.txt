@@ -8,3 +8,5 @@ target_link_libraries(rvp_ddr2 PUBLIC rvp_model_common rvp_config PkgConfig::Sys
 # Speed: controller accesses per wall second and SystemC transactions per second through the model.
 add_executable(bench_ddr2 bench/ddr2_bench.cpp)
 target_link_libraries(bench_ddr2 PRIVATE rvp_ddr2)
+# Timeline trace hooks (vp/trace): a null tracer when tracing is off.
+target_link_libraries(rvp_ddr2 PUBLIC rvp_trace)

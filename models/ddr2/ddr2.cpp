@@ -98,6 +98,12 @@ void Ddr2::b_transport(int id, tlm::tlm_generic_payload& trans, sc_core::sc_time
             *info = Ddr2AccessInfo{};
             info->transfer = info->latency = latency_;
         }
+        if (trace_transactions_) {
+            const sc_core::sc_time start = sc_core::sc_time_stamp() + delay - latency_;
+            tracer_->span(trace_lanes(id).lane_for(start, start + latency_), trans.is_read() ? "read" : "write", start,
+                          start + latency_)
+                .arg_hex("addr", address);
+        }
         trans.set_dmi_allowed(true);
         trans.set_response_status(tlm::TLM_OK_RESPONSE);
         return;
@@ -123,6 +129,8 @@ void Ddr2::timed_transport(int id, tlm::tlm_generic_payload& trans) {
     request.length = trans.get_data_length();
     request.arrival = (now_ps + tck - 1) / tck;  // the next clock edge
     request.queued_at = queued;
+    request.reached = reached;
+    request.initiator = id;
     ReadWaiter waiter;
     if (!request.is_write) request.waiter = &waiter;
     port.queue.push_back(request);
@@ -186,6 +194,8 @@ void Ddr2::scheduler() {
             controller_.access(request.arrival, request.address, request.is_write, request.length);
         const sc_core::sc_time now = sc_core::sc_time_stamp();
         const sc_core::sc_time done = cycle_time(r.completion);
+        if (trace_transactions_) trace_access(request, r, done);
+        if (trace_commands_) trace_commands();
         if (request.waiter) {
             request.waiter->result = r;
             request.waiter->done.notify(done - now);
@@ -207,6 +217,74 @@ void Ddr2::scheduler() {
         if (next > now) wait(next - now);
         if (waiting_ > 0) wait(sc_core::SC_ZERO_TIME);  // let requests of this instant join before picking
     }
+}
+
+void Ddr2::set_tracer(trace::Tracer* tracer, std::vector<std::string> initiators) {
+    tracer_ = tracer;
+    trace_transactions_ = tracer_ && tracer_->at(trace::Level::Transaction);
+    trace_commands_ = timed_ && tracer_ && tracer_->at(trace::Level::Command);
+    trace_initiator_names_ = std::move(initiators);
+    controller_.set_command_log(trace_commands_ ? &trace_command_log_ : nullptr);
+    if (!trace_commands_) return;
+    for (int b = 0; b < ddr2::Geometry::banks; ++b)
+        trace_bank_tracks_[static_cast<std::size_t>(b)] = tracer_->track(basename(), "bank " + std::to_string(b));
+    trace_bank_tracks_.back() = tracer_->track(basename(), "all banks");
+}
+
+trace::Lanes& Ddr2::trace_lanes(int initiator) {
+    const auto i = static_cast<std::size_t>(initiator);
+    while (trace_lanes_.size() <= i) {
+        const std::size_t b = trace_lanes_.size();
+        const std::string who =
+            b < trace_initiator_names_.size() ? trace_initiator_names_[b] : "binding " + std::to_string(b);
+        trace_lanes_.emplace_back(*tracer_, basename(), who);
+    }
+    return trace_lanes_[i];
+}
+
+void Ddr2::trace_access(const Request& request, const ddr2::AccessResult& r, const sc_core::sc_time& done) {
+    // The latency's parts as Ddr2AccessInfo gives them to a reading initiator.
+    const sc_core::sc_time arbitration = cycle_time(r.arrival + r.queue_cycles) - request.reached;
+    const sc_core::sc_time refresh = cycle_time(r.refresh_cycles), row = cycle_time(r.bank_cycles);
+    // Named after the largest wait; a row hit waited for nothing but its own CAS latency and data.
+    enum Reason { RowHit, RowMiss, RowConflict, Refresh, Arbitration };
+    Reason reason = RowHit;
+    sc_core::sc_time largest = sc_core::SC_ZERO_TIME;
+    if (row > largest) {
+        largest = row;
+        reason = r.outcome == ddr2::RowOutcome::Conflict ? RowConflict : RowMiss;
+    }
+    if (refresh > largest) {
+        largest = refresh;
+        reason = Refresh;
+    }
+    // Less than a clock of it is only the wait for the next controller clock edge, not arbitration.
+    if (arbitration > largest && arbitration >= cycle_time(1)) reason = Arbitration;
+    static constexpr const char* kNames[2][5] = {
+        {"read: row hit", "read: row miss", "read: row conflict", "read: refresh", "read: arbitration"},
+        {"write: row hit", "write: row miss", "write: row conflict", "write: refresh", "write: arbitration"}};
+    trace::Event e = tracer_->span(trace_lanes(request.initiator).lane_for(request.reached, done),
+                                   kNames[request.is_write ? 1 : 0][reason], request.reached, done);
+    if (request.length != 64) e.arg("bytes", request.length);
+    // Transaction level has ~100 k of these per camera frame: the reason in the name and the latency
+    // as the span must do there (a 10-frame trace stays under 100 MB); command level adds the details.
+    if (!trace_commands_) return;
+    e.arg_hex("addr", request.address);
+    if (arbitration > sc_core::SC_ZERO_TIME) e.arg_us("arbitration_us", arbitration);
+    if (refresh > sc_core::SC_ZERO_TIME) e.arg_us("refresh_us", refresh);
+    if (row > sc_core::SC_ZERO_TIME) e.arg_us("row_us", row);
+}
+
+void Ddr2::trace_commands() {
+    const sc_core::sc_time tck = cycle_time(1);
+    for (const ddr2::Command& c : trace_command_log_) {
+        const std::size_t track = c.bank >= 0 ? static_cast<std::size_t>(c.bank) : trace_bank_tracks_.size() - 1;
+        trace::Event e = tracer_->span(trace_bank_tracks_[track], ddr2::command_name(c.kind), cycle_time(c.cycle),
+                                       cycle_time(c.cycle) + tck);
+        if (c.row >= 0) e.arg("row", c.row);
+        if (c.column >= 0) e.arg("column", c.column);
+    }
+    trace_command_log_.clear();
 }
 
 bool Ddr2::get_direct_mem_ptr(int, tlm::tlm_generic_payload&, tlm::tlm_dmi& dmi) {

@@ -15,7 +15,9 @@
 
 #include <cstdint>
 #include <deque>
+#include <array>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -26,6 +28,7 @@
 #include "ddr2/ddr2_access_info.h"
 #include "ddr2/ddr2_controller.h"
 #include "vp/config/config.h"
+#include "vp/trace/tracer.h"
 
 namespace rvp {
 
@@ -48,6 +51,10 @@ public:
     // Logs the controller's commands (tests, trace tools); nullptr switches the log off.
     void set_command_log(std::vector<ddr2::Command>* log) { controller_.set_command_log(log); }
     nlohmann::ordered_json metrics() const;
+    // Timeline trace: transactions with their latency reason per initiator (transaction level), the
+    // controller's commands per bank (command level); nullptr = off. `initiators` names socket
+    // bindings in binding order (unnamed ones are "binding i"). Before sc_start.
+    void set_tracer(trace::Tracer* tracer, std::vector<std::string> initiators = {});
 
 private:
     struct ReadWaiter;
@@ -57,6 +64,8 @@ private:
         std::uint64_t length = 0;
         std::int64_t arrival = 0;         // controller cycle
         sc_core::sc_time queued_at;       // SystemC time it entered the queue
+        sc_core::sc_time reached;         // SystemC time it reached the port (before a full queue's wait)
+        int initiator = 0;                // socket binding
         ReadWaiter* waiter = nullptr;     // reads: the blocked initiator
     };
     struct PortState {
@@ -88,6 +97,16 @@ private:
     sc_core::sc_event arrival_;
     std::uint64_t reads_ = 0, writes_ = 0, bytes_ = 0, dmi_grants_ = 0, errors_ = 0;
     std::int64_t first_arrival_ = -1, last_completion_ = 0;
+
+    trace::Lanes& trace_lanes(int initiator);
+    void trace_access(const Request& request, const ddr2::AccessResult& r, const sc_core::sc_time& done);
+    void trace_commands();
+    trace::Tracer* tracer_ = nullptr;
+    bool trace_transactions_ = false, trace_commands_ = false;
+    std::vector<std::string> trace_initiator_names_;
+    std::vector<trace::Lanes> trace_lanes_;  // per binding, made on first use
+    std::vector<ddr2::Command> trace_command_log_;
+    std::array<trace::Track, ddr2::Geometry::banks + 1> trace_bank_tracks_{};  // the last: all banks
 };
 
 }  // namespace rvp

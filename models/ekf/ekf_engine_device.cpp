@@ -201,10 +201,21 @@ void EkfEngine::sequencer() {
         registers.value(STALL_CYCLES) =
             static_cast<std::uint32_t>(std::min<std::uint64_t>(outcome.stall_cycles, 0xffffffffu));
         operations_.push_back(record);
+        if (tracer_)
+            tracer_->span(trace_track_, record.op < 3 ? kOpNames[record.op] : "?", record.start, record.done)
+                .arg("n", record.n)
+                .arg("slot", record.slot)
+                .arg("cycles", record.cycles)
+                .arg("stall_cycles", record.stall_cycles);
         busy_ = false;
         done_ = true;
         update_irq();
     }
+}
+
+void EkfEngine::set_tracer(trace::Tracer* tracer) {
+    tracer_ = tracer;
+    if (tracer_) trace_track_ = tracer_->track(basename(), "operations");
 }
 
 // --- EKF_BRAM window -------------------------------------------------------------------------------

@@ -26,6 +26,7 @@
 #include "ekf/ekf_store_port.h"
 #include "ekf/engine/ekf_engine.h"
 #include "vp/config/config.h"
+#include "vp/trace/tracer.h"
 
 namespace rvp {
 
@@ -70,6 +71,8 @@ public:
     // Speed report only: wall time spent from START to DONE (which includes whatever else the VP
     // simulated meanwhile) and the engine clocks run in it.
     nlohmann::ordered_json host_metrics() const;
+    // Timeline trace (frame level): one span per operation, START to DONE; nullptr = off.
+    void set_tracer(trace::Tracer* tracer);
 
 private:
     void sequencer();  // SC_THREAD: one operation per START
@@ -100,6 +103,9 @@ private:
     std::vector<EkfOperation> operations_;
     std::uint64_t refused_ = 0;
     double host_seconds_ = 0;
+
+    trace::Tracer* tracer_ = nullptr;
+    trace::Track trace_track_;
 };
 
 }  // namespace rvp

@@ -136,6 +136,9 @@ void HarrisCore::status_write(std::uint32_t value) {
         if (!runs_.empty() && !runs_.back().acknowledged_yet) {
             runs_.back().acknowledged = access_time();
             runs_.back().acknowledged_yet = true;
+            if (tracer_)
+                tracer_->span(trace_acks_, "interrupt_to_firmware", runs_.back().done, runs_.back().acknowledged)
+                    .arg("run", runs_.size() - 1);
         }
     }
     if (value & STATUS_ERROR) error_ = false;
@@ -148,6 +151,7 @@ void HarrisCore::update_irq() {
 
 bool HarrisCore::refuse(const std::string& why) {
     log::warning(name(), "run refused: " + why);
+    if (tracer_) tracer_->instant(trace_runs_, "refused", sc_core::sc_time_stamp()).arg("why", why);
     ++runs_refused_;
     busy_ = false;
     error_ = true;
@@ -283,6 +287,10 @@ void HarrisCore::run_pass(harris::Pass pass, std::uint64_t input_addr, sc_core::
     const std::size_t word_bytes = harris::input_word_bytes(pass);
     const std::size_t words = static_cast<std::size_t>(job.width) * static_cast<std::size_t>(job.height);
 
+    const sc_core::sc_time pass_start = sc_core::sc_time_stamp();
+    HarrisRun before;
+    if (tracer_) before = record;
+
     input_.assign(words * word_bytes, 0);
     input_arrived_ = input_consumed_ = 0;
     burst_waits_.clear();
@@ -317,6 +325,7 @@ void HarrisCore::run_pass(harris::Pass pass, std::uint64_t input_addr, sc_core::
         if (blocked == sc_core::SC_ZERO_TIME) return;
         const sc_core::sc_time stalled = clock_ceil(blocked, period);
         wait(stalled - blocked);
+        if (trace_stalls_) trace_stall(sc_core::sc_time_stamp() - stalled, sc_core::sc_time_stamp(), {}, true);
         stall_cycles += static_cast<std::uint64_t>(stalled / period);
         record.ddr2_wait[static_cast<std::size_t>(Ddr2WaitReason::Arbitration)] += stalled;
     };
@@ -350,6 +359,7 @@ void HarrisCore::run_pass(harris::Pass pass, std::uint64_t input_addr, sc_core::
             charged += part;
         }
         record.ddr2_wait[kDdr2WaitReasons - 1] += stalled - charged;
+        if (trace_stalls_) trace_stall(stall_start, stall_start + stalled, awaited.split, false);
     }
     reading_ = false;
     record.cycles += busy_cycles + stall_cycles;
@@ -381,6 +391,54 @@ void HarrisCore::run_pass(harris::Pass pass, std::uint64_t input_addr, sc_core::
     const sc_core::sc_time drain_start = sc_core::sc_time_stamp();
     issue_writes(true);
     (pass == Pass::Stage1 ? record.intermediate_store : record.result_write) += sc_core::sc_time_stamp() - drain_start;
+    if (tracer_) trace_pass(pass, before, record, pass_start, drain_start);
+}
+
+void HarrisCore::trace_pass(harris::Pass pass, const HarrisRun& before, const HarrisRun& after,
+                            const sc_core::sc_time& pass_start, const sc_core::sc_time& drain_start) {
+    // The pipeline's stages and its DDR2 stalls interleave clock by clock; the trace lays the pass's
+    // busy stages end to end from the pass's start, then its stall time by reason (the individual
+    // stalls are on the "ddr2 stalls" track at transaction level), so the spans fill the pass exactly
+    // and each lasts what the report's breakdown says. The drain after the pipeline is at its own time.
+    static constexpr const char* kWaitNames[kDdr2WaitReasons] = {"ddr2_wait_arbitration", "ddr2_wait_refresh",
+                                                                 "ddr2_wait_row_miss", "ddr2_wait_access"};
+    sc_core::sc_time at = pass_start;
+    auto add = [&](const char* name, const sc_core::sc_time& length) {
+        if (length == sc_core::SC_ZERO_TIME) return;
+        trace_stages_.push_back({name, at, at + length});
+        at += length;
+    };
+    add("stage1", after.stage1 - before.stage1);
+    add("stage2", after.stage2 - before.stage2);
+    add("nms", after.nms - before.nms);
+    for (std::size_t i = 0; i < kDdr2WaitReasons; ++i) add(kWaitNames[i], after.ddr2_wait[i] - before.ddr2_wait[i]);
+    at = drain_start;
+    if (pass == harris::Pass::Stage1) add("intermediate_store", after.intermediate_store - before.intermediate_store);
+    else add("result_write", after.result_write - before.result_write);
+}
+
+void HarrisCore::trace_stall(const sc_core::sc_time& start, const sc_core::sc_time& end,
+                             const std::array<sc_core::sc_time, kDdr2WaitReasons>& split, bool write_queue_full) {
+    if (write_queue_full) {
+        tracer_->span(trace_stalls_track_, "stall: write queue full", start, end);
+        return;
+    }
+    // Named after the largest part of the awaited read's latency (the stall is charged in proportion).
+    std::size_t largest = kDdr2WaitReasons - 1;
+    for (std::size_t i = 0; i < kDdr2WaitReasons; ++i)
+        if (split[i] > split[largest]) largest = i;
+    static constexpr const char* kNames[kDdr2WaitReasons] = {"stall: arbitration", "stall: refresh", "stall: row miss",
+                                                             "stall: access"};
+    tracer_->span(trace_stalls_track_, kNames[largest], start, end);
+}
+
+void HarrisCore::set_tracer(trace::Tracer* tracer) {
+    tracer_ = tracer;
+    trace_stalls_ = tracer_ && tracer_->at(trace::Level::Transaction);
+    if (!tracer_) return;
+    trace_runs_ = tracer_->track(basename(), "runs");
+    trace_acks_ = tracer_->track(basename(), "interrupt to firmware");
+    if (trace_stalls_) trace_stalls_track_ = tracer_->track(basename(), "ddr2 stalls");
 }
 
 void HarrisCore::sequencer() {
@@ -426,13 +484,26 @@ void HarrisCore::sequencer() {
             if (!run_.stopped()) run_pass(harris::Pass::Stage2, job.store, stage2_period_, job, record);
         }
         host_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - host_start).count();
-        if (run_.stopped()) continue;
+        if (run_.stopped()) {
+            trace_stages_.clear();
+            continue;
+        }
         record.done = sc_core::sc_time_stamp();
         registers.value(CORNER_COUNT) = static_cast<std::uint32_t>(record.corners);
         registers.value(CYCLES) = static_cast<std::uint32_t>(record.cycles);
         registers.value(STALL_CYCLES) = static_cast<std::uint32_t>(record.stall_cycles);
         overflow_ = record.corners > job.corner_max;
         runs_.push_back(record);
+        if (tracer_) {
+            tracer_->span(trace_runs_, "run", record.start, record.done)
+                .arg("run", runs_.size() - 1)
+                .arg_hex("frame_addr", record.frame_addr)
+                .arg("cycles", record.cycles)
+                .arg("stall_cycles", record.stall_cycles)
+                .arg("corners", record.corners);
+            for (const StageSpan& stage : trace_stages_) tracer_->span(trace_runs_, stage.name, stage.start, stage.end);
+            trace_stages_.clear();
+        }
         busy_ = false;
         done_ = true;
         update_irq();

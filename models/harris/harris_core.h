@@ -25,6 +25,7 @@
 #include "common/run_control.h"
 #include "harris/harris_engine.h"
 #include "vp/config/config.h"
+#include "vp/trace/tracer.h"
 
 namespace rvp {
 
@@ -74,6 +75,9 @@ public:
     // Speed report only (the report's `host` section): wall time spent from START to DONE, which
     // includes whatever else the VP simulated meanwhile, and the core clocks run in it.
     nlohmann::ordered_json host_metrics() const;
+    // Timeline trace: each run with its stages as spans and the firmware's acknowledgement (frame
+    // level), the pipeline's DDR2 stalls (transaction level); nullptr = off. Before sc_start.
+    void set_tracer(trace::Tracer* tracer);
 
 private:
     struct Buffer { std::uint64_t address; std::uint64_t bytes; const char* register_name; };
@@ -126,6 +130,18 @@ private:
 
     double host_seconds_ = 0;
     std::uint64_t runs_refused_ = 0, bursts_read_ = 0, bursts_written_ = 0;
+
+    // Tracing (null: off). A run's stage spans are kept until the run ends, then written after the
+    // run's own span (the viewer nests them under it).
+    struct StageSpan { const char* name; sc_core::sc_time start, end; };
+    void trace_pass(harris::Pass pass, const HarrisRun& before, const HarrisRun& after,
+                    const sc_core::sc_time& pass_start, const sc_core::sc_time& drain_start);
+    void trace_stall(const sc_core::sc_time& start, const sc_core::sc_time& end,
+                     const std::array<sc_core::sc_time, kDdr2WaitReasons>& split, bool write_queue_full);
+    trace::Tracer* tracer_ = nullptr;
+    bool trace_stalls_ = false;
+    trace::Track trace_runs_, trace_acks_, trace_stalls_track_;
+    std::vector<StageSpan> trace_stages_;
 };
 
 }  // namespace rvp

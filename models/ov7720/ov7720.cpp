@@ -201,7 +201,12 @@ void Ov7720::run() {
         const std::string reason = unsupported_reason();
         const sc_core::sc_time frame_end = frame_start + ps(t.frame_ps());
         if (reason.empty()) {
+            const std::uint64_t unobserved_before = frames_unobserved_;
             emit_frame(t, w, frame_start);
+            if (tracer_)  // VSYNC to the last pixel byte (or the reset that cut the frame)
+                tracer_->span(trace_frames_, "frame", frame_start, sc_core::sc_time_stamp())
+                    .arg("frame", frames_ - 1)
+                    .arg("captured", frames_unobserved_ == unobserved_before);
         } else {
             format_ = "none";
             // The power-on state (COM7 = 0x00, YUV) is the normal state before the firmware
@@ -280,6 +285,9 @@ void Ov7720::emit_frame(const Timing& t, const Window& w, sc_core::sc_time frame
             bytes.push_back(low);
         }
         if (sink) sink->line(row, bytes.data(), bytes.size(), sc_core::sc_time_stamp(), t.pclk_period);
+        if (trace_lines_)
+            tracer_->span(trace_lines_track_, "line", first_byte, frame_start + ps(t.pclks_ps(first_pclk + bytes.size())))
+                .arg("y", row);
         ++lines_;
         bytes_ += bytes.size();
         last_pclk = first_pclk + bytes.size();
@@ -288,6 +296,14 @@ void Ov7720::emit_frame(const Timing& t, const Window& w, sc_core::sc_time frame
     if (end > sc_core::sc_time_stamp()) wait(end - sc_core::sc_time_stamp());
     if (sink) sink->frame_end(index, sc_core::sc_time_stamp());
     ++frames_;
+}
+
+void Ov7720::set_tracer(trace::Tracer* tracer) {
+    tracer_ = tracer;
+    trace_lines_ = tracer_ && tracer_->at(trace::Level::Command);
+    if (!tracer_) return;
+    trace_frames_ = tracer_->track(basename(), "frames");
+    if (trace_lines_) trace_lines_track_ = tracer_->track(basename(), "lines");
 }
 
 nlohmann::ordered_json Ov7720::metrics() const {

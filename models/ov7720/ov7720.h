@@ -20,6 +20,7 @@
 
 #include "ov7720/dvp_sink.h"
 #include "ov7720/frame_source.h"
+#include "vp/trace/tracer.h"
 #include "sccb/sccb_slave.h"
 #include "vp/config/config.h"
 
@@ -94,6 +95,8 @@ public:
 
     std::uint64_t frames_output() const { return frames_; }
     nlohmann::ordered_json metrics() const;
+    // Timeline trace: frames (frame level) and active lines (command level); nullptr = off.
+    void set_tracer(trace::Tracer* tracer);
 
 private:
     void run();  // SC_THREAD: the timing generator
@@ -117,6 +120,10 @@ private:
     std::string format_ = "none";
     double frame_rate_hz_ = 0, pclk_hz_ = 0, line_period_s_ = 0, frame_period_s_ = 0;
     int width_ = 0, height_ = 0;
+
+    trace::Tracer* tracer_ = nullptr;
+    bool trace_lines_ = false;
+    trace::Track trace_frames_, trace_lines_track_;
 };
 
 }  // namespace rvp

@@ -38,7 +38,10 @@ SimCtl::SimCtl(sc_core::sc_module_name name, const config::Section& cfg, RunCont
                 }
             });
         else if (reg == "MARK")
-            registers.add(spec, {}, [this](std::uint32_t v) { marks_.emplace_back(access_time(), v); });
+            registers.add(spec, {}, [this](std::uint32_t v) {
+                marks_.emplace_back(access_time(), v);
+                if (tracer_) trace_mark(access_time(), v);
+            });
         else if (reg == "TIME_LO")
             registers.add(spec, [this] {
                 latched_ns_ = static_cast<std::uint64_t>(access_time().to_seconds() * 1e9 + 0.5);
@@ -49,6 +52,28 @@ SimCtl::SimCtl(sc_core::sc_module_name name, const config::Section& cfg, RunCont
         else
             registers.add(spec);
     }
+}
+
+void SimCtl::set_tracer(trace::Tracer* tracer) {
+    tracer_ = tracer;
+    if (!tracer_) return;
+    trace_phases_ = tracer_->track("firmware", "phases");
+    trace_marks_ = tracer_->track("firmware", "marks");
+    tracer_->at_finish([this](const sc_core::sc_time& end) { end_phase(end); });
+}
+
+void SimCtl::trace_mark(const sc_core::sc_time& at, std::uint32_t phase) {
+    end_phase(at);
+    trace_phase_ = phase;
+    trace_phase_start_ = at;
+    tracer_->instant(trace_marks_, "MARK", at).arg("phase", phase);
+}
+
+void SimCtl::end_phase(const sc_core::sc_time& at) {
+    if (trace_phase_ == 0) return;
+    tracer_->span(trace_phases_, "phase " + std::to_string(trace_phase_), trace_phase_start_, at)
+        .arg("phase", trace_phase_);
+    trace_phase_ = 0;
 }
 
 nlohmann::ordered_json SimCtl::metrics() const {

@@ -12,6 +12,7 @@
 #include "common/register_device.h"
 #include "common/run_control.h"
 #include "vp/config/config.h"
+#include "vp/trace/tracer.h"
 
 namespace rvp {
 
@@ -30,13 +31,24 @@ public:
     // (time, phase id) pairs in the order the firmware wrote them.
     const std::vector<std::pair<sc_core::sc_time, std::uint32_t>>& marks() const { return marks_; }
     nlohmann::ordered_json metrics() const;
+    // Timeline trace (frame level): every MARK as an instant, and firmware phases as spans (MARK v
+    // starts phase v and ends the one before; MARK 0 only ends it). nullptr = off. Before sc_start.
+    void set_tracer(trace::Tracer* tracer);
 
 private:
+    void trace_mark(const sc_core::sc_time& at, std::uint32_t phase);
+    void end_phase(const sc_core::sc_time& at);
+
     RunControl& run_;
     bool echo_;
     std::string console_;
     std::vector<std::pair<sc_core::sc_time, std::uint32_t>> marks_;
     std::uint64_t latched_ns_ = 0;
+
+    trace::Tracer* tracer_ = nullptr;
+    trace::Track trace_marks_, trace_phases_;
+    std::uint32_t trace_phase_ = 0;  // the open phase, 0 = none
+    sc_core::sc_time trace_phase_start_;
 };
 
 }  // namespace rvp

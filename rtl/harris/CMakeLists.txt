@@ -30,6 +30,8 @@ set(RVP_HARRIS_VERILOG
   verilog/harris_stream_position.v
   verilog/harris_flag_delay.v)
 rvp_verilate(rvp_harris_verilated TOP harris_core SOURCES ${RVP_HARRIS_VERILOG})
+# The waveform variant (robot-vp --wave harris): same Verilog with FST tracing, class Vharris_core_fst.
+rvp_verilate(rvp_harris_verilated_fst TOP harris_core PREFIX Vharris_core_fst TRACE_FST SOURCES ${RVP_HARRIS_VERILOG})
 
 # The cycle formula alone (header only, no Verilator): for the TLM model of the core.
 add_library(rvp_harris_cycles INTERFACE)

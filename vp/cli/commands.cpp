@@ -18,7 +18,9 @@
 #include "common/run_control.h"
 #include "gdb/gdb_server.h"
 #include "stereo/ref/stereo_keys.h"
+#include "vp/cli/trace_attach.h"
 #include "vp/platform/soc.h"
+#include "vp/report/html_report.h"
 #include "vp/scenario/scenario.h"
 #include "vp/slam/slam_link.h"
 
@@ -136,6 +138,12 @@ int run(const RunOptions& options) {
                     "robot-vp replay runs the reference pipeline without one)");
         return BadInput;
     }
+    std::optional<trace::Level> trace_level = trace::parse_level(options.trace_level);
+    if (!trace_level) {
+        print_error("--trace-level '" + options.trace_level + "' is not a trace level; allowed: " +
+                    trace::kLevelChoices);
+        return BadInput;
+    }
     if (options.show_config) {
         show_config(scenario, settings);
         return Pass;
@@ -144,12 +152,21 @@ int run(const RunOptions& options) {
 
     RunControl control;
     std::unique_ptr<Soc> soc;
+    std::unique_ptr<trace::Tracer> tracer;  // after soc: destroyed first (its closers use the models)
     slam_params slam{};
     std::optional<std::uint32_t> slam_params_address;
     try {
         soc = std::make_unique<Soc>("soc", settings, control, scenario.scene, scenario.seed);
         soc->load_firmware(scenario.firmware_path);
         slam_params_address = fill_slam_params(*soc, settings, scenario, slam);
+        if (!options.trace_file.empty()) {
+            // Like --out, the trace's directory is made if missing (a failure shows when the file is opened).
+            std::error_code ignored;
+            if (fs::path(options.trace_file).has_parent_path())
+                fs::create_directories(fs::path(options.trace_file).parent_path(), ignored);
+            tracer = std::make_unique<trace::Tracer>(options.trace_file, *trace_level);
+            attach_tracer(*soc, *tracer);
+        }
     } catch (const InputError& e) {
         print_error(e.what());
         return BadInput;
@@ -196,6 +213,14 @@ int run(const RunOptions& options) {
     if (gdb) gdb->finished(control.kind() == StopKind::FirmwareExit ? control.exit_code() : -1);
     const double wall = wall_seconds();
     const double simulated = control.end_time().to_seconds();
+    if (tracer) {
+        try {
+            tracer->finish(control.end_time());
+        } catch (const InputError& e) {
+            print_error(e.what());
+            return BadInput;
+        }
+    }
 
     nlohmann::ordered_json metrics = soc->metrics();
     const CornerLatencyReport corner_latency = soc->corner_latency();
@@ -232,6 +257,11 @@ int run(const RunOptions& options) {
     report["config"] = settings_json(settings);
     report["metrics"] = metrics;
     report["expectations"] = expectations;
+    if (tracer)
+        report["trace"] = {{"file", tracer->path()},
+                           {"level", trace::level_name(tracer->level())},
+                           {"events", tracer->events()},
+                           {"bytes", tracer->bytes()}};
     report["verdict"] = code == Pass ? "pass" : code == ExpectationFailed ? "fail" : "error";
     report["exit_code"] = code;
     // Host figures vary from run to run; everything above this section is a function of the
@@ -248,6 +278,14 @@ int run(const RunOptions& options) {
         return BadInput;
     }
     file << report.dump(2) << "\n";
+    file.close();
+    // The page for people, after the trace and the plot it links are written.
+    try {
+        write_html_report((out / "report.html").string(), report);
+    } catch (const InputError& e) {
+        print_error(e.what());
+        return BadInput;
+    }
 
     std::fflush(stdout);
     if (!options.quiet && !corner_latency.frames.empty() && slam_table.empty())

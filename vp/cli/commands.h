@@ -19,6 +19,8 @@ struct RunOptions {
     int gdb_port = 0;        // 0: no debugger
     bool quiet = false;
     bool show_config = false;
+    std::string trace_file;               // empty: no timeline trace
+    std::string trace_level = "frame";    // frame | transaction | command
 };
 
 int run(const RunOptions& options);

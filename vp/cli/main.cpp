@@ -50,6 +50,12 @@ int sc_main(int argc, char* argv[]) {
     run_cmd->add_flag("--quiet", run.quiet, "No progress line, no console echo, one summary line");
     run_cmd->add_flag("--show-config", run.show_config,
                       "Print the effective configuration (defaults, file, --set) and exit");
+    auto* trace_opt = run_cmd->add_option(
+        "--trace", run.trace_file, "Write a timeline trace (Chrome/Perfetto JSON, opens in ui.perfetto.dev) to FILE");
+    run_cmd->add_option("--trace-level", run.trace_level,
+                        "What --trace records: frame (default), transaction (+ DDR2 transactions, Harris stalls) "
+                        "or command (+ DDR2 commands, capture bursts, camera lines)")
+        ->needs(trace_opt);
 
     rvp::replay::Options replay;
     auto* replay_cmd = app.add_subcommand(

@@ -1,0 +1,30 @@
+# report.html (vp/report): unit tests on made-up reports, then the pages of real runs checked in
+# a headless Chromium.
+rvp_add_gtest(test_html_report SOURCES test_html_report.cpp LIBS rvp_html_report rvp_report_test_support)
+
+# Real runs to render: the corner budget (RTL Harris, ideal memory) and the closed loop with the TLM
+# cores (timed DDR2, SLAM timeline, top view).
+set(RVP_REPORT_RUNS ${CMAKE_CURRENT_BINARY_DIR}/runs)
+add_test(NAME report.run_corner_budget_ideal
+         COMMAND robot-vp run ${CMAKE_SOURCE_DIR}/scenarios/corner_budget_ideal.yaml
+                 --out ${RVP_REPORT_RUNS}/corner_budget_ideal --quiet)
+add_test(NAME report.run_door_approach_tlm
+         COMMAND robot-vp run ${CMAKE_SOURCE_DIR}/scenarios/door_approach.yaml --set harris.model=tlm
+                 --set ekf.model=tlm --out ${RVP_REPORT_RUNS}/door_approach_tlm --quiet)
+set_tests_properties(report.run_corner_budget_ideal report.run_door_approach_tlm
+                     PROPERTIES FIXTURES_SETUP report_runs TIMEOUT 600 LABELS report)
+
+add_library(rvp_report_test_support INTERFACE)
+target_include_directories(rvp_report_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rvp_report_test_support INTERFACE GTest::gtest)
+
+# Not rvp_add_gtest: these cases need the runs above (FIXTURES_REQUIRED on every discovered case) and
+# write report.html into the same run folders, so they take turns (RESOURCE_LOCK).
+add_executable(test_html_report_runs test_html_report_runs.cpp)
+target_link_libraries(test_html_report_runs PRIVATE GTest::gtest_main rvp_html_report rvp_report_test_support fmt::fmt)
+target_compile_definitions(test_html_report_runs PRIVATE RVP_REPORT_RUNS="${RVP_REPORT_RUNS}")
+gtest_discover_tests(test_html_report_runs DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 300 LABELS report FIXTURES_REQUIRED report_runs RESOURCE_LOCK report_runs)
+
+# The waveform build of the Harris core: a window of clocks in an FST, read back (test_harris_wave.cpp).
+rvp_add_gtest(test_harris_wave SOURCES test_harris_wave.cpp LIBS rvp_harris_verilated_fst)

@@ -1,0 +1,20 @@
+#include "vp/cli/trace_attach.h"
+
+namespace rvp::cli {
+
+void attach_tracer(Soc& soc, trace::Tracer& tracer) {
+    // Track order in the viewer follows this order: the CPU and the firmware first, then the data
+    // path from the cameras to the cores, then the memory they share.
+    soc.cpu.set_tracer(&tracer);
+    soc.simctl.set_tracer(&tracer);
+    soc.cam_left.set_tracer(&tracer);
+    soc.cam_right.set_tracer(&tracer);
+    soc.cam_rx_left.set_tracer(&tracer);
+    soc.cam_rx_right.set_tracer(&tracer);
+    soc.harris.set_tracer(&tracer);
+    soc.ekf.set_tracer(&tracer);
+    // DDR2 bindings in the order vp/platform/soc.cpp binds its socket (binding i = initiator i).
+    soc.ddr2.set_tracer(&tracer, {"cam_rx_left", "cam_rx_right", "harris", "ekf", "cpu (bus)"});
+}
+
+}  // namespace rvp::cli
