@@ -27,9 +27,11 @@ constexpr std::uint64_t kFrameBytes = 640 * 480 * 2;
 // 24 MHz XCLK, PLL x4, CLKRC 0x03: PCLK 24 MHz, one frame every 33.32 ms.
 const sc_time kFrame = sc_core::sc_time::from_value(33'320'000'000ull);
 
-// Three distinct 640x480 pictures (a gradient shifted per file) as PNG files f_0.png .. f_2.png.
+// Three distinct 640x480 pictures (a gradient shifted per file) as PNG files f_0.png .. f_2.png,
+// in a folder of the running test's own: CTest runs the cases as parallel processes.
 std::string write_pictures() {
-    const auto dir = std::filesystem::path(RVP_BINARY_DIR) / "tests" / "camera" / "pictures";
+    const auto dir = std::filesystem::path(RVP_BINARY_DIR) / "tests" / "camera" / "pictures" /
+                     ::testing::UnitTest::GetInstance()->current_test_info()->name();
     std::filesystem::create_directories(dir);
     for (int i = 0; i < 3; ++i) {
         Image555 img(640, 480);
