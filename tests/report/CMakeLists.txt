@@ -27,4 +27,8 @@ gtest_discover_tests(test_html_report_runs DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 300 LABELS report FIXTURES_REQUIRED report_runs RESOURCE_LOCK report_runs)
 
 # The waveform build of the Harris core: a window of clocks in an FST, read back (test_harris_wave.cpp).
-rvp_add_gtest(test_harris_wave SOURCES test_harris_wave.cpp LIBS rvp_harris_verilated_fst)
+# Verilator's FST tracing code loads and stores words at unaligned addresses by design, which the
+# sanitizer build stops on; that build leaves the waveform test out.
+if(NOT RVP_SANITIZE)
+  rvp_add_gtest(test_harris_wave SOURCES test_harris_wave.cpp LIBS rvp_harris_verilated_fst)
+endif()

@@ -27,12 +27,13 @@ set_tests_properties(trace.run.corner_budget_transaction trace.run.corner_budget
                      trace.run.corner_budget_command_50ms trace.run.door_approach_3s
                      PROPERTIES FIXTURES_SETUP trace_runs)
 
-# Reads the runs' traces and reports; no SystemC in it, so a plain GoogleTest program.
+# Reads the runs' traces and reports; no SystemC in it, so a plain GoogleTest program. Labelled
+# integration, not unit: it needs whole runs with firmware (the sanitizer build has none).
 add_executable(test_trace_run test_trace_run.cpp)
 target_link_libraries(test_trace_run PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(test_trace_run PRIVATE TRACE_OUT="${TRACE_OUT}")
 gtest_discover_tests(test_trace_run DISCOVERY_TIMEOUT 60
-                     PROPERTIES TIMEOUT 300 LABELS unit FIXTURES_REQUIRED trace_runs)
+                     PROPERTIES TIMEOUT 300 LABELS integration FIXTURES_REQUIRED trace_runs)
 
 # Bad options: exit 2 with what is allowed.
 rvp_cli_test(trace.bad_level 2 "--trace-level 'frames' is not a trace level; allowed: frame, transaction, command"
