@@ -251,6 +251,7 @@ Evaluation evaluate(const MemoryReader& read, std::uint32_t report_address, cons
     Summary pose_error, heading_error, latency, matches, corners_left, corners_right, observations;
     nlohmann::ordered_json timeline = nlohmann::ordered_json::array();
     std::vector<TopViewPose> true_path, estimated_path;
+    std::vector<std::optional<world::Pose2>> truth_at(kept);  // by keyframe (a record may lack its capture)
     bool keeps_up = true;
     std::ostringstream table;
     table << fmt::format("{:>4} {:>6} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9} {:>5} {:>5} {:>5} {:>8}\n", "kf",
@@ -281,6 +282,7 @@ Evaluation evaluate(const MemoryReader& read, std::uint32_t report_address, cons
         const double total = s(r.t_updated_ns) - vsync;
         latency.add(total);
         if (total > frame_period_s) keeps_up = false;
+        truth_at[k] = truth;
         true_path.push_back({truth.x, truth.y, truth.heading, {}});
         Eigen::Matrix2d cov_xy = Eigen::Matrix2d::Zero();
         {
@@ -397,10 +399,14 @@ Evaluation evaluate(const MemoryReader& read, std::uint32_t report_address, cons
     int closing_keyframes = 0;
     {
         double path = 0;
-        for (std::size_t k = 1; k < true_path.size() && k < kept; ++k) {
-            path += std::hypot(true_path[k].x - true_path[k - 1].x, true_path[k].y - true_path[k - 1].y);
-            closing[k] = path > kLoopMinPathMm &&
-                         std::hypot(true_path[k].x - true_path[0].x, true_path[k].y - true_path[0].y) < kLoopRadiusMm;
+        const world::Pose2 *start = nullptr, *previous = nullptr;
+        for (std::uint32_t k = 0; k < kept; ++k) {
+            if (!truth_at[k]) continue;
+            const world::Pose2& p = *truth_at[k];
+            if (previous) path += std::hypot(p.x - previous->x, p.y - previous->y);
+            if (!start) start = &p;
+            previous = &p;
+            closing[k] = path > kLoopMinPathMm && std::hypot(p.x - start->x, p.y - start->y) < kLoopRadiusMm;
             closing_keyframes += closing[k] ? 1 : 0;
         }
     }
