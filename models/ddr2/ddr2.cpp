@@ -170,6 +170,9 @@ void Ddr2::timed_transport(int id, tlm::tlm_generic_payload& trans) {
 
 int Ddr2::pick_port() {
     const int n = ports();
+    int candidates = 0;
+    for (const PortState& port : ports_) candidates += !port.queue.empty();
+    if (candidates > 1) ++contended_decisions_;
     for (int k = 0; k < n; ++k) {
         const int p = round_robin_ ? (next_port_ + k) % n : k;
         if (!ports_[static_cast<std::size_t>(p)].queue.empty()) {
@@ -333,6 +336,7 @@ nlohmann::ordered_json Ddr2::metrics() const {
     m["row_misses"] = s.misses;
     m["row_conflicts"] = s.conflicts;
     m["refreshes"] = s.refreshes;
+    m["contended_decisions"] = contended_decisions_;
     const double span_s =
         first_arrival_ < 0 ? 0.0 : cycle_time(last_completion_ - first_arrival_).to_seconds();
     m["busy_span_s"] = span_s;

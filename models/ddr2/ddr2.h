@@ -94,6 +94,7 @@ private:
     std::vector<PortState> ports_;
     int next_port_ = 0;  // round robin: the port that goes first at the next decision
     std::size_t waiting_ = 0;
+    std::uint64_t contended_decisions_ = 0;  // arbiter decisions with requests on more than one port
     sc_core::sc_event arrival_;
     std::uint64_t reads_ = 0, writes_ = 0, bytes_ = 0, dmi_grants_ = 0, errors_ = 0;
     std::int64_t first_arrival_ = -1, last_completion_ = 0;

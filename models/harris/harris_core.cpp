@@ -77,6 +77,7 @@ HarrisCore::HarrisCore(sc_core::sc_module_name name, const config::Section& cfg,
       dma("dma"),
       run_(run),
       engine_kind_(cfg.string("model")),
+      engine_origin_(cfg.origin("model")),
       store_onchip_(cfg.string("store") == "onchip"),
       stage1_period_(period_of(cfg.frequency_hz("stage1_clock"))),
       stage2_period_(period_of(cfg.frequency_hz("stage2_clock"))),
@@ -332,6 +333,14 @@ void HarrisCore::run_pass(harris::Pass pass, std::uint64_t input_addr, sc_core::
 
     while (!run_.stopped()) {
         const std::size_t available = std::min(words, input_arrived_ / word_bytes);
+        if (wave_) {
+            // This batch's first rising edge is one period from now; runs outside the window dump nothing.
+            const bool run_in = runs_.size() >= wave_->first && runs_.size() <= wave_->last;
+            const std::uint64_t from = wave_->by_run ? (run_in ? 0 : 1) : wave_->first;
+            const std::uint64_t to = wave_->by_run ? (run_in ? UINT64_MAX : 0) : wave_->last;
+            const auto ps = [](const sc_core::sc_time& t) { return t.value() / sc_core::sc_time(1, sc_core::SC_PS).value(); };
+            engine_->wave_window(ps(sc_core::sc_time_stamp() + period), ps(period), from, to);
+        }
         const harris::BatchResult batch = engine_->run(kBatchCycles, available, out);
         busy_cycles += batch.cycles;
         if (batch.cycles) wait(period * static_cast<double>(batch.cycles));
@@ -430,6 +439,14 @@ void HarrisCore::trace_stall(const sc_core::sc_time& start, const sc_core::sc_ti
     static constexpr const char* kNames[kDdr2WaitReasons] = {"stall: arbitration", "stall: refresh", "stall: row miss",
                                                              "stall: access"};
     tracer_->span(trace_stalls_track_, kNames[largest], start, end);
+}
+
+void HarrisCore::record_wave(const std::string& fst_path, const WaveWindow& window) {
+    if (engine_kind_ != "rtl")
+        throw config::Error(engine_origin_, "--wave harris records the Verilated core's signals, but harris.model is '" +
+                                                engine_kind_ + "' (no signals); set harris.model: rtl");
+    engine_ = harris::make_rtl_engine(fst_path);
+    wave_ = window;
 }
 
 void HarrisCore::set_tracer(trace::Tracer* tracer) {

@@ -13,6 +13,7 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -79,6 +80,16 @@ public:
     // level), the pipeline's DDR2 stalls (transaction level); nullptr = off. Before sc_start.
     void set_tracer(trace::Tracer* tracer);
 
+    // Which clocks `--wave harris[:window]` dumps: those of runs first..last (counted from 0 in start
+    // order, refused runs not counted), or those with a clock edge in [first, last] ps of simulated time.
+    struct WaveWindow {
+        bool by_run = true;
+        std::uint64_t first = 0, last = UINT64_MAX;
+    };
+    // Records an FST waveform of the Verilated core into `fst_path` (harris.model must be rtl: the
+    // TLM engine has no signals). Before sc_start. Throws InputError naming harris.model otherwise.
+    void record_wave(const std::string& fst_path, const WaveWindow& window);
+
 private:
     struct Buffer { std::uint64_t address; std::uint64_t bytes; const char* register_name; };
     // The registers of one run, read once when it starts: a firmware write during the run does not
@@ -112,6 +123,8 @@ private:
     RunControl& run_;
     std::unique_ptr<harris::HarrisEngine> engine_;
     std::string engine_kind_;
+    config::Origin engine_origin_;
+    std::optional<WaveWindow> wave_;
     bool store_onchip_;
     sc_core::sc_time stage1_period_, stage2_period_;
     std::uint64_t ddr2_base_, ddr2_size_, dma_base_;

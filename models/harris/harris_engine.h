@@ -88,9 +88,14 @@ public:
     // Runs up to `max_cycles` clocks with input words [0, words_available) arrived, appending outputs.
     virtual BatchResult run(std::uint64_t max_cycles, std::size_t words_available, PassOutputs& out) = 0;
 
+    // The waveform window for the next run() (HarrisRtl::wave_window); only an RTL engine made with
+    // a waveform file has signals to dump, the others ignore it.
+    virtual void wave_window(std::uint64_t /*next_edge_ps*/, std::uint64_t /*period_ps*/, std::uint64_t /*from_ps*/,
+                             std::uint64_t /*to_ps*/) {}
 };
 
-std::unique_ptr<HarrisEngine> make_rtl_engine();
+// `fst_path` non-empty: the core's waveform build, dumping what wave_window() selects to that file.
+std::unique_ptr<HarrisEngine> make_rtl_engine(const std::string& fst_path = {});
 std::unique_ptr<HarrisEngine> make_tlm_engine();
 
 }  // namespace rvp::harris

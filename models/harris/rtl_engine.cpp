@@ -43,6 +43,7 @@ public:
 
 class RtlEngine final : public HarrisEngine {
 public:
+    explicit RtlEngine(const std::string& fst_path) : rtl_(fst_path) {}
     const char* name() const override { return "Verilated RTL (rtl/harris/verilog)"; }
 
     void start(const PassSetup& setup, const std::vector<std::uint8_t>& input) override {
@@ -72,6 +73,11 @@ public:
         return result;
     }
 
+    void wave_window(std::uint64_t next_edge_ps, std::uint64_t period_ps, std::uint64_t from_ps,
+                     std::uint64_t to_ps) override {
+        if (rtl_.tracing()) rtl_.wave_window(next_edge_ps, period_ps, from_ps, to_ps);
+    }
+
 private:
     HarrisRtl rtl_;
     ArrivedInput source_;
@@ -81,6 +87,8 @@ private:
 
 }  // namespace
 
-std::unique_ptr<HarrisEngine> make_rtl_engine() { return std::make_unique<RtlEngine>(); }
+std::unique_ptr<HarrisEngine> make_rtl_engine(const std::string& fst_path) {
+    return std::make_unique<RtlEngine>(fst_path);
+}
 
 }  // namespace rvp::harris

@@ -38,7 +38,7 @@ add_library(rvp_harris_cycles INTERFACE)
 target_include_directories(rvp_harris_cycles INTERFACE ${CMAKE_SOURCE_DIR}/rtl)
 
 add_library(rvp_harris_rtl STATIC rtl_model/harris_rtl.cpp rtl_model/harris_rtl_frame.cpp)
-target_link_libraries(rvp_harris_rtl PUBLIC rvp_harris_ref rvp_harris_cycles PRIVATE rvp_harris_verilated)
+target_link_libraries(rvp_harris_rtl PUBLIC rvp_harris_ref rvp_harris_cycles PRIVATE rvp_harris_verilated rvp_harris_verilated_fst)
 
 add_executable(bench_harris_rtl rtl_model/bench_harris_rtl.cpp)
 target_link_libraries(bench_harris_rtl PRIVATE rvp_harris_rtl CLI11::CLI11 nlohmann_json::nlohmann_json)

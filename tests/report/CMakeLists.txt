@@ -30,5 +30,31 @@ gtest_discover_tests(test_html_report_runs DISCOVERY_TIMEOUT 60
 # Verilator's FST tracing code loads and stores words at unaligned addresses by design, which the
 # sanitizer build stops on; that build leaves the waveform test out.
 if(NOT RVP_SANITIZE)
-  rvp_add_gtest(test_harris_wave SOURCES test_harris_wave.cpp LIBS rvp_harris_verilated_fst)
+  rvp_add_gtest(test_harris_wave SOURCES test_harris_wave.cpp LIBS rvp_harris_rtl rvp_harris_verilated_fst)
+
+  # robot-vp run --wave: a run window (a whole frame, about 120 MB of FST) and a time window.
+  set(RVP_WAVE_RUNS ${CMAKE_CURRENT_BINARY_DIR}/wave_runs)
+  add_test(NAME report.wave_run5
+           COMMAND robot-vp run ${CMAKE_SOURCE_DIR}/scenarios/corner_budget_ideal.yaml --wave harris:5
+                   --out ${RVP_WAVE_RUNS}/run5 --quiet)
+  add_test(NAME report.wave_time
+           COMMAND robot-vp run ${CMAKE_SOURCE_DIR}/scenarios/corner_budget_ideal.yaml --wave harris:79ms..79.2ms
+                   --out ${RVP_WAVE_RUNS}/time --quiet)
+  set_tests_properties(report.wave_run5 report.wave_time PROPERTIES FIXTURES_SETUP wave_runs TIMEOUT 600 LABELS report)
+  add_executable(test_harris_wave_runs test_harris_wave_runs.cpp)
+  target_link_libraries(test_harris_wave_runs PRIVATE GTest::gtest_main rvp_harris_verilated_fst nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_harris_wave_runs PRIVATE RVP_WAVE_RUNS="${RVP_WAVE_RUNS}")
+  gtest_discover_tests(test_harris_wave_runs DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300 LABELS report FIXTURES_REQUIRED wave_runs)
 endif()
+
+# Bad --wave values: exit 2 with the forms allowed, or the key that rules the waveform out.
+set(RVP_WAVE_BAD ${CMAKE_CURRENT_BINARY_DIR}/wave_bad)
+rvp_cli_test(report.wave_unknown_core 2 "--wave 'ekf': 'ekf' has no waveform build; the core with one is harris \\(allowed: harris, harris:N"
+             run ${CMAKE_SOURCE_DIR}/scenarios/corner_budget.yaml --out ${RVP_WAVE_BAD} --wave ekf)
+rvp_cli_test(report.wave_bad_range 2 "--wave 'harris:3..x': '3..x' is neither a run range nor a time range"
+             run ${CMAKE_SOURCE_DIR}/scenarios/corner_budget.yaml --out ${RVP_WAVE_BAD} --wave harris:3..x)
+rvp_cli_test(report.wave_reversed 2 "--wave 'harris:5..2': the window ends before it starts"
+             run ${CMAKE_SOURCE_DIR}/scenarios/corner_budget.yaml --out ${RVP_WAVE_BAD} --wave harris:5..2)
+rvp_cli_test(report.wave_needs_rtl 2 "--set harris.model=tlm: --wave harris records the Verilated core's signals, but harris.model is 'tlm'"
+             run ${CMAKE_SOURCE_DIR}/scenarios/corner_budget.yaml --out ${RVP_WAVE_BAD} --wave harris --set harris.model=tlm)

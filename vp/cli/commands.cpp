@@ -9,6 +9,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 
 #include <fmt/core.h>
 #include <systemc>
@@ -82,6 +83,45 @@ slam::Evaluation evaluate_slam(const Soc& soc, const slam_params& params, const 
 
 void print_error(const std::string& message) { std::fprintf(stderr, "robot-vp: error: %s\n", message.c_str()); }
 
+constexpr const char* kWaveForms = "harris, harris:N, harris:N..M (runs of the core, from 0), harris:T1..T2 "
+                                   "(simulated time with a unit, e.g. 10ms..12.5ms)";
+
+// `--wave harris[:from..to]`. Bounds without a unit count the core's runs, with one they are times.
+HarrisCore::WaveWindow parse_wave(const std::string& spec) {
+    const std::size_t colon = spec.find(':');
+    const std::string core = spec.substr(0, colon);
+    if (core != "harris")
+        throw InputError("--wave '" + spec + "': '" + core +
+                         "' has no waveform build; the core with one is harris (allowed: " + kWaveForms + ")");
+    HarrisCore::WaveWindow window;
+    if (colon == std::string::npos) return window;
+    const std::string range = spec.substr(colon + 1);
+    const std::size_t dots = range.find("..");
+    const std::string a = range.substr(0, dots), b = dots == std::string::npos ? a : range.substr(dots + 2);
+    const auto is_count = [](const std::string& t) {
+        return !t.empty() && t.find_first_not_of("0123456789") == std::string::npos;
+    };
+    const auto bad = [&](const std::string& why) {
+        return InputError("--wave '" + spec + "': " + why + " (allowed: " + kWaveForms + ")");
+    };
+    if (is_count(a) && is_count(b)) {
+        window.first = std::stoull(a);
+        window.last = std::stoull(b);
+    } else {
+        window.by_run = false;
+        try {
+            const std::int64_t from = config::parse_time_ps(a), to = config::parse_time_ps(b);
+            if (from < 0 || to < 0) throw bad("times must not be negative");
+            window.first = static_cast<std::uint64_t>(from);
+            window.last = static_cast<std::uint64_t>(to);
+        } catch (const std::invalid_argument&) {
+            throw bad("'" + range + "' is neither a run range nor a time range");
+        }
+    }
+    if (window.first > window.last) throw bad("the window ends before it starts");
+    return window;
+}
+
 void show_config(const Scenario& s, const config::Settings& settings) {
     std::printf("# effective configuration of %s (value  # where it came from)\n", s.file.c_str());
     std::printf("name: %s\nseed: %llu\nfirmware: %s\ntime_limit: %s\n", s.name.c_str(),
@@ -144,13 +184,23 @@ int run(const RunOptions& options) {
                     trace::kLevelChoices);
         return BadInput;
     }
+    std::optional<HarrisCore::WaveWindow> wave;
+    try {
+        if (!options.wave.empty()) wave = parse_wave(options.wave);
+    } catch (const InputError& e) {
+        print_error(e.what());
+        return BadInput;
+    }
     if (options.show_config) {
         show_config(scenario, settings);
         return Pass;
     }
+    const fs::path out = options.out_dir.empty() ? fs::path("out") / scenario.name : fs::path(options.out_dir);
     if (options.quiet) log::set_level(log::Level::Warning);
 
     RunControl control;
+    // Models that write files (the DVI frames) put them next to the report.
+    control.set_output_dir((options.out_dir.empty() ? fs::path("out") / scenario.name : fs::path(options.out_dir)).string());
     std::unique_ptr<Soc> soc;
     std::unique_ptr<trace::Tracer> tracer;  // after soc: destroyed first (its closers use the models)
     slam_params slam{};
@@ -159,6 +209,13 @@ int run(const RunOptions& options) {
         soc = std::make_unique<Soc>("soc", settings, control, scenario.scene, scenario.seed);
         soc->load_firmware(scenario.firmware_path);
         slam_params_address = fill_slam_params(*soc, settings, scenario, slam);
+        fill_xbee_link_params(soc->firmware_symbols(), settings, soc->xbee_pc.address64(),
+                              [&soc](std::uint64_t a, const void* d, std::size_t n) { return soc->write_memory(a, d, n); });
+        if (wave) {
+            std::error_code ignored;
+            fs::create_directories(out, ignored);
+            soc->harris.record_wave((out / "harris.fst").string(), *wave);
+        }
         if (!options.trace_file.empty()) {
             // Like --out, the trace's directory is made if missing (a failure shows when the file is opened).
             std::error_code ignored;
@@ -223,9 +280,12 @@ int run(const RunOptions& options) {
     }
 
     nlohmann::ordered_json metrics = soc->metrics();
+    if (soc->xbee_host.enabled() || soc->firmware_symbols().count("xbee_telemetry_report"))
+        metrics["xbee"]["telemetry"] = xbee_telemetry_metrics(
+            soc->firmware_symbols(), settings,
+            [&soc](std::uint64_t a, void* out, std::size_t n) { return soc->read_memory(a, out, n); }, soc->xbee_host);
     const CornerLatencyReport corner_latency = soc->corner_latency();
     if (!soc->harris.runs().empty()) metrics["corner_latency"] = corner_latency.to_json();
-    const fs::path out = options.out_dir.empty() ? fs::path("out") / scenario.name : fs::path(options.out_dir);
     std::error_code ec;
     fs::create_directories(out, ec);
     std::string slam_table;
@@ -262,6 +322,7 @@ int run(const RunOptions& options) {
                            {"level", trace::level_name(tracer->level())},
                            {"events", tracer->events()},
                            {"bytes", tracer->bytes()}};
+    if (wave) report["wave"] = {{"file", (out / "harris.fst").string()}, {"core", "harris"}, {"window", options.wave}};
     report["verdict"] = code == Pass ? "pass" : code == ExpectationFailed ? "fail" : "error";
     report["exit_code"] = code;
     // Host figures vary from run to run; everything above this section is a function of the

@@ -21,6 +21,7 @@ struct RunOptions {
     bool show_config = false;
     std::string trace_file;               // empty: no timeline trace
     std::string trace_level = "frame";    // frame | transaction | command
+    std::string wave;                     // "harris[:from..to]"; empty: no waveform
 };
 
 int run(const RunOptions& options);

@@ -52,6 +52,10 @@ int sc_main(int argc, char* argv[]) {
                       "Print the effective configuration (defaults, file, --set) and exit");
     auto* trace_opt = run_cmd->add_option(
         "--trace", run.trace_file, "Write a timeline trace (Chrome/Perfetto JSON, opens in ui.perfetto.dev) to FILE");
+    run_cmd->add_option("--wave", run.wave,
+                        "Write an FST waveform (GTKWave) of the Verilated Harris core to OUT/harris.fst: "
+                        "'harris' (every run), 'harris:N' or 'harris:N..M' (the core's runs N to M, from 0), or "
+                        "'harris:10ms..12ms' (a window of simulated time)");
     run_cmd->add_option("--trace-level", run.trace_level,
                         "What --trace records: frame (default), transaction (+ DDR2 transactions, Harris stalls) "
                         "or command (+ DDR2 commands, capture bursts, camera lines)")

@@ -1,9 +1,13 @@
 #include "harris/rtl_model/harris_rtl.h"
 
+#include <algorithm>
 #include <stdexcept>
+#include <type_traits>
 #include <string>
 
 #include "Vharris_core.h"
+#include "Vharris_core_fst.h"
+#include "verilated_fst_c.h"
 #include "common/input_error.h"
 
 namespace rvp::harris {
@@ -20,9 +24,16 @@ GradientProductSums unpack_store_word(std::uint64_t word) {
     return {field(0), field(16), field(32)};
 }
 
+// Both Verilated builds of the core have the same ports, so every port-level operation is written
+// once, for either (with_core picks the one this driver runs).
 struct HarrisRtl::Model {
     VerilatedContext context;
-    Vharris_core core{&context, "harris_core"};
+    std::unique_ptr<Vharris_core> plain;
+    std::unique_ptr<Vharris_core_fst> traced;
+    std::unique_ptr<VerilatedFstC> fst;
+    // The waveform's clock: rising edge of the next clock, the period, and the dumped window
+    // (from > to: nothing dumped).
+    std::uint64_t next_edge_ps = 0, period_ps = 0, from_ps = 1, to_ps = 0;
     bool configured = false;
     bool start_pending = false;
     bool running = false;
@@ -30,25 +41,61 @@ struct HarrisRtl::Model {
     int height = 0;
     std::uint64_t pass_cycles = 0;
 
-    void clock() {
+    template <class F>
+    decltype(auto) with_core(F&& f) {
+        return traced ? f(*traced) : f(*plain);
+    }
+
+    template <class Core>
+    void clock(Core& core) {
         core.clk = 0;
         core.eval();
-        core.clk = 1;
-        core.eval();
+        if constexpr (std::is_same_v<Core, Vharris_core_fst>) {
+            const std::uint64_t edge = next_edge_ps;
+            next_edge_ps += period_ps;
+            const bool dumped = edge >= from_ps && edge <= to_ps;
+            if (dumped) fst->dump(edge - std::min(edge, period_ps / 2));  // the low half before the edge
+            core.clk = 1;
+            core.eval();
+            if (dumped) fst->dump(edge);
+        } else {
+            core.clk = 1;
+            core.eval();
+        }
     }
 };
 
-HarrisRtl::HarrisRtl() : model_(std::make_unique<Model>()) { reset(); }
+HarrisRtl::HarrisRtl(const std::string& fst_path) : model_(std::make_unique<Model>()) {
+    Model& m = *model_;
+    if (fst_path.empty()) {
+        m.plain = std::make_unique<Vharris_core>(&m.context, "harris_core");
+    } else {
+        m.context.traceEverOn(true);
+        m.traced = std::make_unique<Vharris_core_fst>(&m.context, "harris_core");
+        m.fst = std::make_unique<VerilatedFstC>();
+        m.traced->trace(m.fst.get(), 99);
+        m.fst->set_time_unit("1ps");
+        m.fst->set_time_resolution("1ps");
+        m.fst->open(fst_path.c_str());
+        if (!m.fst->isOpen()) throw InputError("harris rtl: cannot write the waveform file " + fst_path);
+    }
+    reset();
+}
 
-HarrisRtl::~HarrisRtl() { model_->core.final(); }
+HarrisRtl::~HarrisRtl() {
+    model_->with_core([](auto& core) { core.final(); });
+    if (model_->fst) model_->fst->close();
+}
 
 void HarrisRtl::reset() {
     Model& m = *model_;
-    m.core.start = 0;
-    m.core.in_valid = 0;
-    m.core.rst = 1;
-    for (int i = 0; i < 2; ++i) m.clock();
-    m.core.rst = 0;
+    m.with_core([&m](auto& core) {
+        core.start = 0;
+        core.in_valid = 0;
+        core.rst = 1;
+        for (int i = 0; i < 2; ++i) m.clock(core);
+        core.rst = 0;
+    });
     m.start_pending = false;
     m.running = false;
     m.pass_cycles = 0;
@@ -64,10 +111,12 @@ void HarrisRtl::configure(int width, int height, const HarrisParams& params) {
     validate(params);
     Model& m = *model_;
     if (m.running) throw std::logic_error("harris rtl: configure() while a pass is running");
-    m.core.cfg_width = static_cast<std::uint16_t>(width);
-    m.core.cfg_height = static_cast<std::uint16_t>(height);
-    m.core.cfg_threshold = static_cast<std::uint32_t>(params.threshold);
-    m.core.cfg_nms_window = static_cast<std::uint8_t>(params.nms_window);
+    m.with_core([&](auto& core) {
+        core.cfg_width = static_cast<std::uint16_t>(width);
+        core.cfg_height = static_cast<std::uint16_t>(height);
+        core.cfg_threshold = static_cast<std::uint32_t>(params.threshold);
+        core.cfg_nms_window = static_cast<std::uint8_t>(params.nms_window);
+    });
     m.width = width;
     m.height = height;
     m.configured = true;
@@ -77,8 +126,10 @@ void HarrisRtl::start(HarrisPass pass) {
     Model& m = *model_;
     if (!m.configured) throw std::logic_error("harris rtl: start() before configure()");
     if (m.running) throw std::logic_error("harris rtl: start() while a pass is running");
-    m.core.cfg_pass = static_cast<std::uint8_t>(pass);
-    m.core.start = 1;
+    m.with_core([pass](auto& core) {
+        core.cfg_pass = static_cast<std::uint8_t>(pass);
+        core.start = 1;
+    });
     m.start_pending = true;
     m.running = true;
     m.pass_cycles = 0;
@@ -86,39 +137,51 @@ void HarrisRtl::start(HarrisPass pass) {
 
 HarrisRtlBatch HarrisRtl::run(std::uint64_t max_cycles, HarrisRtlSource& source, HarrisRtlSink& sink) {
     Model& m = *model_;
-    Vharris_core& core = m.core;
     HarrisRtlBatch batch;
     if (!m.running) return batch;
-    while (batch.cycles < max_cycles) {
-        // in_ready depends on registers only, so it is settled before this clock's inputs are set.
-        core.in_valid = 0;
-        if (core.in_ready) {
-            std::uint64_t word = 0;
-            if (source.next(word)) {
-                core.in_valid = 1;
-                core.in_data = word;
-            } else {
-                ++batch.stall_cycles;
+    m.with_core([&](auto& core) {
+        while (batch.cycles < max_cycles) {
+            // in_ready depends on registers only, so it is settled before this clock's inputs are set.
+            core.in_valid = 0;
+            if (core.in_ready) {
+                std::uint64_t word = 0;
+                if (source.next(word)) {
+                    core.in_valid = 1;
+                    core.in_data = word;
+                } else {
+                    ++batch.stall_cycles;
+                }
+            }
+            m.clock(core);
+            core.start = 0;
+            ++batch.cycles;
+            if (core.store_valid) sink.store_word(core.store_word);
+            if (core.response_valid) sink.response(static_cast<std::int32_t>(core.response));
+            if (core.map_valid) sink.map_word(static_cast<std::int32_t>(core.map_word));
+            if (core.corner_valid)
+                sink.corner({static_cast<int>(core.corner_x), static_cast<int>(core.corner_y),
+                             static_cast<std::int32_t>(core.corner_r)});
+            if (core.done) {
+                batch.done = true;
+                m.running = false;
+                break;
             }
         }
-        m.clock();
-        core.start = 0;
-        ++batch.cycles;
-        if (core.store_valid) sink.store_word(core.store_word);
-        if (core.response_valid) sink.response(static_cast<std::int32_t>(core.response));
-        if (core.map_valid) sink.map_word(static_cast<std::int32_t>(core.map_word));
-        if (core.corner_valid)
-            sink.corner({static_cast<int>(core.corner_x), static_cast<int>(core.corner_y),
-                         static_cast<std::int32_t>(core.corner_r)});
-        if (core.done) {
-            batch.done = true;
-            m.running = false;
-            break;
-        }
-    }
+    });
     m.pass_cycles += batch.cycles;
     return batch;
 }
+
+void HarrisRtl::wave_window(std::uint64_t next_edge_ps, std::uint64_t period_ps, std::uint64_t from_ps,
+                            std::uint64_t to_ps) {
+    Model& m = *model_;
+    m.next_edge_ps = next_edge_ps;
+    m.period_ps = period_ps;
+    m.from_ps = from_ps;
+    m.to_ps = to_ps;
+}
+
+bool HarrisRtl::tracing() const { return model_->traced != nullptr; }
 
 bool HarrisRtl::running() const { return model_->running; }
 int HarrisRtl::width() const { return model_->width; }

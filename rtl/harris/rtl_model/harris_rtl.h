@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "harris/ref/datapath.h"
 #include "harris/ref/harris_ref.h"
@@ -47,7 +48,10 @@ struct HarrisRtlBatch {
 
 class HarrisRtl {
 public:
-    HarrisRtl();
+    // With a path, the waveform variant of the core (Verilator FST tracing, rvp_harris_verilated_fst)
+    // is clocked instead and writes the clocks wave_window() selects to that FST file; without one
+    // the plain build runs and nothing is traced.
+    explicit HarrisRtl(const std::string& fst_path = {});
     ~HarrisRtl();
     HarrisRtl(const HarrisRtl&) = delete;
     HarrisRtl& operator=(const HarrisRtl&) = delete;
@@ -62,6 +66,13 @@ public:
     void start(HarrisPass pass);
     // Runs up to max_cycles clocks, stopping after the clock that finishes the pass.
     HarrisRtlBatch run(std::uint64_t max_cycles, HarrisRtlSource& source, HarrisRtlSink& sink);
+
+    // Waveform builds only: the next run() call's first clock has its rising edge at next_edge_ps,
+    // the following ones period_ps apart; clocks with an edge in [from_ps, to_ps] go to the FST.
+    // Time the caller spends between run() calls (input stalls) shows as held signals, since the
+    // core is not clocked through them.
+    void wave_window(std::uint64_t next_edge_ps, std::uint64_t period_ps, std::uint64_t from_ps, std::uint64_t to_ps);
+    bool tracing() const;
 
     bool running() const;
     int width() const;
