@@ -241,15 +241,19 @@ void Ov7720::emit_frame(const Timing& t, const Window& w, sc_core::sc_time frame
     width_ = w.width;
     height_ = w.height;
 
+    // PCLK of a line's first byte, counted from VSYNC; a line is 2 bytes per pixel.
+    const auto line_first_pclk = [&w](int row) {
+        return 2ull * (static_cast<std::uint64_t>(w.first_line + row) * kLinePeriodTp + w.first_tp);
+    };
+    const std::uint64_t line_bytes = 2ull * static_cast<std::uint64_t>(w.width);
     const std::uint64_t index = frames_;
     const bool taken = sink && sink->frame_start(index, frame_start);
     if (!taken) {
         // Nobody captures this frame: its pixels are unobservable, so they are neither rendered nor
         // sent; the DVP timing, the counters and the frame's end stay as if they were.
-        const std::uint64_t last_pclk = 2ull * (static_cast<std::uint64_t>(w.first_line + w.height - 1) * kLinePeriodTp +
-                                                w.first_tp) + 2ull * static_cast<std::uint64_t>(w.width);
+        const std::uint64_t last_pclk = line_first_pclk(w.height - 1) + line_bytes;
         lines_ += static_cast<std::uint64_t>(w.height);
-        bytes_ += 2ull * static_cast<std::uint64_t>(w.width) * static_cast<std::uint64_t>(w.height);
+        bytes_ += line_bytes * static_cast<std::uint64_t>(w.height);
         ++frames_unobserved_;
         const sc_core::sc_time end = frame_start + ps(t.pclks_ps(last_pclk));
         if (end > sc_core::sc_time_stamp()) wait(end - sc_core::sc_time_stamp(), reset_event_);
@@ -263,7 +267,7 @@ void Ov7720::emit_frame(const Timing& t, const Window& w, sc_core::sc_time frame
     std::vector<std::uint8_t> bytes;
     std::uint64_t last_pclk = 0;
     for (int row = 0; row < w.height; ++row) {
-        const std::uint64_t first_pclk = 2ull * (static_cast<std::uint64_t>(w.first_line + row) * kLinePeriodTp + w.first_tp);
+        const std::uint64_t first_pclk = line_first_pclk(row);
         const sc_core::sc_time first_byte = frame_start + ps(t.pclks_ps(first_pclk));
         if (first_byte > sc_core::sc_time_stamp()) wait(first_byte - sc_core::sc_time_stamp());
         if (reset_pending_) {  // an SCCB reset cuts the frame at a line boundary
