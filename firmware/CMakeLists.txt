@@ -23,7 +23,7 @@ endif()
 
 # The programs the cross project builds; keep in sync with firmware/cross/CMakeLists.txt, which
 # checks the list it receives against its own.
-set(RVP_FIRMWARE_PROGRAMS hello irq_demo fault gdb_demo bench camera_demo corner_budget dma_fault slam)
+set(RVP_FIRMWARE_PROGRAMS hello irq_demo fault gdb_demo bench camera_demo corner_budget dma_fault slam xbee_demo dvi_demo)
 
 # Headers and linker memory regions generated from the platform's own tables (one source of truth).
 set(generated_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)

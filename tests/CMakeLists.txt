@@ -10,7 +10,7 @@ function(rvp_cli_test name exit_code match)
 endfunction()
 
 # One folder per area; each test file tests one model.
-foreach(area config models cpu fpu gdb harris stereo stereo_fw slam_fw ekf ekf_engine world platform scenarios replay ddr2 camera encoders report trace sweep)
+foreach(area config models cpu fpu gdb harris stereo stereo_fw slam_fw ekf ekf_engine world platform scenarios replay ddr2 camera encoders report trace sweep xbee_client xbee dvi)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -1,6 +1,7 @@
 add_subdirectory(world)
 add_subdirectory(report)
 add_subdirectory(trace)
+add_subdirectory(host_bridge)
 
 add_library(rvp_scenario STATIC scenario/scenario.cpp)
 target_include_directories(rvp_scenario PUBLIC ${CMAKE_SOURCE_DIR})
@@ -8,7 +9,8 @@ target_link_libraries(rvp_scenario PUBLIC rvp_config rvp_world yaml-cpp nlohmann
 
 add_library(rvp_platform STATIC platform/soc.cpp platform/corner_latency.cpp)
 target_link_libraries(rvp_platform PUBLIC rvp_ekf_ref rvp_cpu rvp_bus rvp_memory rvp_clint rvp_plic rvp_uart rvp_simctl
-                      rvp_sccb rvp_ov7720 rvp_cam_rx rvp_ddr2 rvp_harris_core rvp_encoders rvp_ekf_device)
+                      rvp_host_bridge rvp_sccb rvp_ov7720 rvp_cam_rx rvp_ddr2 rvp_harris_core rvp_encoders rvp_ekf_device
+                      rvp_i2c rvp_ch7301c rvp_dvi_out rvp_xbee)
 
 add_library(rvp_replay STATIC replay/replay.cpp)
 target_link_libraries(rvp_replay PUBLIC rvp_scenario rvp_world rvp_harris_ref rvp_stereo_ref rvp_ekf_ref ${OpenCV_LIBS})
@@ -19,5 +21,5 @@ target_include_directories(rvp_slam_link PUBLIC ${CMAKE_SOURCE_DIR}/firmware/sla
 target_link_libraries(rvp_slam_link PUBLIC rvp_replay rvp_ekf_engine rvp_world fmt::fmt ${OpenCV_LIBS} PkgConfig::SystemC)
 
 add_executable(robot-vp cli/main.cpp cli/commands.cpp cli/ddr2_trace.cpp cli/trace_attach.cpp)
-target_link_libraries(robot-vp PRIVATE rvp_platform rvp_scenario rvp_replay rvp_slam_link rvp_html_report rvp_gdb CLI11::CLI11 fmt::fmt rvp_trace)
+target_link_libraries(robot-vp PRIVATE rvp_platform rvp_scenario rvp_replay rvp_slam_link rvp_html_report rvp_gdb rvp_host_bridge CLI11::CLI11 fmt::fmt rvp_trace)
 target_compile_definitions(robot-vp PRIVATE RVP_DEFAULT_FIRMWARE_DIR="${RVP_FIRMWARE_DIR}")

@@ -7,14 +7,16 @@
     .globl _start
     .type _start, @function
 _start:
-    /* gp must not be computed relative to itself, so no linker relaxation here */
+    /* gp must not be computed relative to itself, so no linker relaxation here; nor for sp and tp:
+     * a gp-relative form chosen early can stop fitting when later relaxations shrink the code
+     * (binutils then fails with "relocation truncated to fit: R_RISCV_GPREL_I"). */
     .option push
     .option norelax
     la      gp, __global_pointer$
-    .option pop
     la      sp, __stack_top
     /* picolibc's errno is __thread (local-exec model): tp is the base of the TLS block */
     la      tp, __tls_base
+    .option pop
 
     /* zero .tbss and .bss (both 8-byte aligned by the linker script) */
     la      t0, __bss_start

@@ -45,7 +45,11 @@ add_library(rvp_drivers OBJECT
   ${firmware_root}/drivers/cam_rx.c
   ${firmware_root}/drivers/harris.c
   ${firmware_root}/drivers/encoders.c
-  ${firmware_root}/drivers/odometry.c)
+  ${firmware_root}/drivers/odometry.c
+  ${firmware_root}/drivers/i2c.c
+  ${firmware_root}/drivers/ch7301c.c
+  ${firmware_root}/drivers/dvi_out.c
+  ${firmware_root}/drivers/framebuffer.c)
 
 # rvp_add_program(name [OPT flag] [SOURCES ...]): firmware/<name>/main.c (+ SOURCES) -> <name>.elf
 function(rvp_add_program name)
@@ -81,9 +85,25 @@ rvp_add_program(dma_fault)
 # slam: the robot's main loop with the stereo firmware and the EKF front-end.
 add_library(rvp_stereo OBJECT ${firmware_root}/stereo/stereo_match.c ${firmware_root}/stereo/triangulate.c)
 target_include_directories(rvp_stereo PUBLIC ${firmware_root}/stereo)
-rvp_add_program(slam SOURCES ${firmware_root}/slam/ekf_slam.c ${firmware_root}/drivers/ekf_engine.c)
+rvp_add_program(slam SOURCES ${firmware_root}/slam/ekf_slam.c ${firmware_root}/drivers/ekf_engine.c
+                ${firmware_root}/slam/overlay.c)
 target_link_libraries(slam PRIVATE rvp_stereo)
+
+# The XBee link: API-mode driver, telemetry protocol and its robot end (only programs that use it).
+add_library(rvp_telemetry OBJECT ${firmware_root}/drivers/xbee.c ${firmware_root}/common/telemetry.c
+            ${firmware_root}/common/telemetry_link.c)
+# -Os: the SLAM firmware's code already nearly fills the 64 KiB block RAM; nothing here is hot.
+target_compile_options(rvp_telemetry PRIVATE -Os)
+set_source_files_properties(${firmware_root}/slam/telemetry.c PROPERTIES COMPILE_OPTIONS -Os)
+rvp_add_program(xbee_demo)
+target_link_libraries(xbee_demo PRIVATE rvp_telemetry)
+target_sources(slam PRIVATE ${firmware_root}/slam/telemetry.c)
+target_link_libraries(slam PRIVATE rvp_telemetry)
 target_include_directories(slam PRIVATE ${firmware_root}/slam)
+
+# dvi_demo: the DVI path end to end; its test picture is also drawn by the host test (tests/dvi).
+rvp_add_program(dvi_demo SOURCES ${firmware_root}/dvi_demo/test_picture.c)
+target_include_directories(dvi_demo PRIVATE ${firmware_root}/dvi_demo)
 
 get_property(programs GLOBAL PROPERTY RVP_PROGRAMS)
 if(DEFINED RVP_EXPECTED_PROGRAMS AND NOT programs STREQUAL RVP_EXPECTED_PROGRAMS)

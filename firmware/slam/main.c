@@ -28,6 +28,8 @@
 #include "sccb.h"
 #include "simctl.h"
 #include "slam_shared.h"
+#include "slam_telemetry.h"
+#include "overlay.h"
 #include "stereo_match.h"
 #include "trap.h"
 #include "triangulate.h"
@@ -89,6 +91,7 @@ static void wait_until(bool (*ready)(void))
         rvp_wait_for_interrupt();
         main_wfi_ns += rvp_simctl_time_ns() - asleep;
         rvp_interrupts_enable();
+        slam_telemetry_poll(); /* image requests and chunks while the robot waits */
     }
     rvp_interrupts_enable();
 }
@@ -357,6 +360,8 @@ static uint32_t observe(const uint32_t corner_count[2], struct slam_frame_record
     return count;
 }
 
+static struct slam_overlay_keyframe overlay_view;
+
 /* One keyframe from the captured pair to its record; 0, or -1 after fail(). */
 static int process_keyframe(void)
 {
@@ -446,6 +451,13 @@ static int process_keyframe(void)
     slam_report.state_full_drops = ekf.stats.dropped_full;
     slam_report.keyframes = k + 1u;
     slam_report.wfi_ns = main_wfi_ns + rvp_ekf_engine_wfi_ns();
+    /* What the monitor will show, drawn by the main loop once the next keyframe can be armed. */
+    const struct slam_overlay_keyframe view = {
+        (const uint8_t *)frames[0][cameras[0].last_buffer], (const uint8_t *)frames[1][cameras[1].last_buffer],
+        slam_params.width, slam_params.height, {corners[0], corners[1]}, {rec->corners_left, rec->corners_right},
+        matches, rec->matches, &ekf};
+    overlay_view = view;
+    slam_telemetry_keyframe(k, rec, &ekf, frames[0][cameras[0].last_buffer], frames[1][cameras[1].last_buffer]);
     return 0;
 }
 
@@ -485,6 +497,8 @@ int main(void)
     }
     if (set_up_devices() != 0)
         return 2;
+    slam_overlay_start();  /* without a monitor the robot runs on */
+    slam_telemetry_init(); /* without xbee_host.enable the link stays off */
 
     for (;;) {
         wait_until(keyframe_captured);
@@ -496,6 +510,7 @@ int main(void)
         if ((slam_params.keyframes > 0 && slam_report.keyframes >= slam_params.keyframes) || run_time_over())
             break;
         kf_state = KF_IDLE;
+        slam_overlay_keyframe(&overlay_view);  /* the monitor shows this keyframe (at most 1 Hz) */
     }
     rvp_encoders_configure(RVP_ENCODERS_LATCH_ON_WRITE, 0, false);
     for (unsigned i = 0; i < 2; ++i)

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 
 #include <systemc>
 
@@ -35,12 +36,18 @@ public:
     // Simulated time at which the run ended (the firmware's exit time, else SystemC time).
     sc_core::sc_time end_time() const;
 
+    // The run's output folder (robot-vp run --out, default out/<scenario>), for models that write
+    // files (the DVI frames); empty = write none. Set before the models are built.
+    void set_output_dir(std::string dir) { output_dir_ = std::move(dir); }
+    const std::string& output_dir() const { return output_dir_; }
+
 private:
     void stop();
     StopKind kind_ = StopKind::Running;
     std::int32_t exit_code_ = 0;
     std::string message_;
     sc_core::sc_time exit_time_;
+    std::string output_dir_;
 };
 
 }  // namespace rvp

@@ -6,11 +6,22 @@
 namespace rvp {
 
 config::ModelSpec Uart::config_spec() {
+    return config_spec("uart", "Console UART (Xilinx AXI UART Lite register layout, 8-N-1)", "115200",
+                       true, true);
+}
+
+config::ModelSpec Uart::config_spec(const std::string& model, const std::string& doc,
+                                    const std::string& default_baud, bool default_console,
+                                    bool default_tx_text) {
     using config::Kind;
-    return {"uart", "Console UART (Xilinx AXI UART Lite register layout, 8-N-1)",
-            {{"baud", Kind::Baud, "115200", "300", "4000000", {}, "Line rate in bits per second"},
-             {"console", Kind::Boolean, "true", "", "", {},
-              "Copy transmitted bytes to the VP's standard output (they always go into the report)"},
+    return {model, doc,
+            {{"baud", Kind::Baud, default_baud, "300", "4000000", {}, "Line rate in bits per second"},
+             {"console", Kind::Boolean, default_console ? "true" : "false", "", "", {},
+              "Copy transmitted bytes to the VP's standard output"},
+             {"tx_text", Kind::Boolean, default_tx_text ? "true" : "false", "", "", {},
+              "Record transmitted bytes in the report as text (metric tx_text)"},
+             {"flow_control", Kind::Choice, "none", "", "", {"none", "rtscts"},
+              "rtscts: hold transmission while CTS is deasserted, drop RTS when the RX FIFO is nearly full"},
              {"rx_input", Kind::String, "", "", "", {},
               "Bytes played onto the RX line (C escapes \\n \\r \\t \\\\ \\xHH allowed)"},
              {"rx_start", Kind::Time, "0s", "0s", "", {}, "When the RX line starts playing rx_input"}}};
@@ -62,6 +73,8 @@ Uart::Uart(sc_core::sc_module_name name, const config::Section& cfg)
     : RegisterDevice(name),
       byte_time_(sc_core::sc_time(10.0 / static_cast<double>(cfg.baud("baud")), sc_core::SC_SEC)),
       console_(cfg.boolean("console")),
+      record_tx_text_(cfg.boolean("tx_text")),
+      flow_control_(cfg.string("flow_control") == "rtscts"),
       rx_input_(unescape(cfg.string("rx_input"))),
       rx_start_(sc_core::sc_time::from_value(static_cast<sc_dt::uint64>(cfg.time_ps("rx_start")))) {
     for (const RegisterSpec& spec : register_table()) {
@@ -71,6 +84,7 @@ Uart::Uart(sc_core::sc_module_name name, const config::Section& cfg)
                 if (rx_fifo_.empty()) return 0;
                 const std::uint8_t b = rx_fifo_.front();
                 rx_fifo_.pop_front();
+                update_rts();
                 return b;
             });
         else if (reg == "TX_FIFO")
@@ -108,6 +122,7 @@ std::uint32_t Uart::status() {
 void Uart::control(std::uint32_t value) {
     if (value & CTRL_RST_TX) tx_fifo_.clear();
     if (value & CTRL_RST_RX) rx_fifo_.clear();
+    update_rts();
     interrupts_enabled_ = value & CTRL_ENABLE_INTR;
 }
 
@@ -117,15 +132,34 @@ void Uart::pulse_irq() {
     irq(false);
 }
 
+void Uart::set_cts(bool asserted) {
+    cts_ = asserted;
+    if (asserted) cts_kick_.notify(sc_core::SC_ZERO_TIME);
+}
+
+void Uart::update_rts() {
+    // Two bytes of headroom: one may already be on the line when the peer sees RTS drop.
+    const bool ready = rx_fifo_.size() + 2 < fifo_depth;
+    if (ready == rts_) return;
+    rts_ = ready;
+    if (flow_control_ && rts_changed) rts_changed(ready);
+}
+
 void Uart::transmitter() {
     for (;;) {
         while (tx_fifo_.empty()) wait(tx_kick_);
+        if (flow_control_ && !cts_) {
+            ++cts_stalls_;
+            while (!cts_) wait(cts_kick_);
+            continue;
+        }
         wait(byte_time_);  // start bit, 8 data bits, stop bit
         if (tx_fifo_.empty()) continue;  // FIFO reset while the byte was on the line
         const char c = static_cast<char>(tx_fifo_.front());
         tx_fifo_.pop_front();
         ++tx_bytes_;
-        tx_text_ += c;
+        if (record_tx_text_) tx_text_ += c;
+        if (tx_line) tx_line(static_cast<std::uint8_t>(c));
         if (console_) {
             std::fputc(c, stdout);
             if (c == '\n') std::fflush(stdout);
@@ -145,6 +179,7 @@ void Uart::rx_arrive(std::uint8_t byte) {
     }
     const bool was_empty = rx_fifo_.empty();
     rx_fifo_.push_back(byte);
+    update_rts();
     if (was_empty) pulse_irq();
 }
 
@@ -159,7 +194,7 @@ void Uart::rx_feeder() {
 nlohmann::ordered_json Uart::metrics() const {
     return {{"tx_text", tx_text_},       {"tx_bytes", tx_bytes_},
             {"rx_bytes", rx_bytes_},     {"rx_overruns", rx_overruns_},
-            {"tx_dropped", tx_full_writes_}};
+            {"tx_dropped", tx_full_writes_}, {"cts_stalls", cts_stalls_}};
 }
 
 }  // namespace rvp

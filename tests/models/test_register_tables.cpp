@@ -6,9 +6,12 @@
 #include <regex>
 #include <sstream>
 
+#include "ch7301c/ch7301c.h"
 #include "clint/clint.h"
+#include "dvi_out/dvi_out.h"
 #include "ekf/ekf_engine_device.h"
 #include "harris/harris_core.h"
+#include "i2c/i2c.h"
 #include "plic/plic.h"
 #include "simctl/simctl.h"
 #include "uart/uart.h"
@@ -57,3 +60,6 @@ TEST(RegisterTables, PlicReadmeMatches) { expect_matches("plic", Plic::register_
 TEST(RegisterTables, SimctlReadmeMatches) { expect_matches("simctl", SimCtl::register_table()); }
 TEST(RegisterTables, HarrisReadmeMatches) { expect_matches("harris", HarrisCore::register_table()); }
 TEST(RegisterTables, EkfReadmeMatches) { expect_matches("ekf", EkfEngine::register_table()); }
+TEST(RegisterTables, I2cReadmeMatches) { expect_matches("i2c", I2c::register_table()); }
+TEST(RegisterTables, Ch7301cReadmeMatches) { expect_matches("ch7301c", Ch7301c::register_table()); }
+TEST(RegisterTables, DviOutReadmeMatches) { expect_matches("dvi_out", DviOut::register_table()); }

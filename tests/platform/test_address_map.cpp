@@ -27,6 +27,7 @@ TEST(AddressMap, RouterRegionsAgreeWithTheTableAndTheFirmwareHeader) {
         {"bram", RVP_BRAM_BASE, RVP_BRAM_SIZE},   {"clint", RVP_CLINT_BASE, RVP_CLINT_SIZE},
         {"plic", RVP_PLIC_BASE, RVP_PLIC_SIZE},   {"simctl", RVP_SIMCTL_BASE, RVP_SIMCTL_SIZE},
         {"uart", RVP_UART_BASE, RVP_UART_SIZE},   {"ddr2", RVP_DDR2_BASE, RVP_DDR2_SIZE},
+        {"xbee_uart", RVP_XBEE_UART_BASE, RVP_XBEE_UART_SIZE},
         {"sccb", RVP_SCCB_BASE, RVP_SCCB_SIZE},
         {"cam_rx_left", RVP_CAM_RX_LEFT_BASE, RVP_CAM_RX_LEFT_SIZE},
         {"cam_rx_right", RVP_CAM_RX_RIGHT_BASE, RVP_CAM_RX_RIGHT_SIZE},
@@ -34,6 +35,8 @@ TEST(AddressMap, RouterRegionsAgreeWithTheTableAndTheFirmwareHeader) {
         {"encoders", RVP_ENCODERS_BASE, RVP_ENCODERS_SIZE},
         {"ekf", RVP_EKF_BASE, RVP_EKF_SIZE},
         {"ekf_bram", RVP_EKF_BRAM_BASE, RVP_EKF_BRAM_SIZE},
+        {"dvi_i2c", RVP_DVI_I2C_BASE, RVP_DVI_I2C_SIZE},
+        {"dvi_out", RVP_DVI_OUT_BASE, RVP_DVI_OUT_SIZE},
     };
     ASSERT_EQ(soc.bus.regions().size(), std::size(address_map));
     ASSERT_EQ(std::size(firmware_view), std::size(address_map));
@@ -46,11 +49,14 @@ TEST(AddressMap, RouterRegionsAgreeWithTheTableAndTheFirmwareHeader) {
         EXPECT_EQ(region(f.name).base, f.base);
     }
     EXPECT_EQ(region("uart").irq, RVP_UART_IRQ);
+    EXPECT_EQ(region("xbee_uart").irq, RVP_XBEE_UART_IRQ);
     EXPECT_EQ(region("sccb").irq, RVP_SCCB_IRQ);
     EXPECT_EQ(region("cam_rx_left").irq, RVP_CAM_RX_LEFT_IRQ);
     EXPECT_EQ(region("cam_rx_right").irq, RVP_CAM_RX_RIGHT_IRQ);
     EXPECT_EQ(region("harris").irq, RVP_HARRIS_IRQ);
     EXPECT_EQ(region("encoders").irq, RVP_ENCODERS_IRQ);
+    EXPECT_EQ(region("dvi_i2c").irq, RVP_DVI_I2C_IRQ);
+    EXPECT_EQ(region("dvi_out").irq, RVP_DVI_OUT_IRQ);
 }
 
 TEST(AddressMap, LinkerRegionsAreTheTablesMemories) {

@@ -20,6 +20,7 @@
 #include "gdb/gdb_server.h"
 #include "stereo/ref/stereo_keys.h"
 #include "vp/cli/trace_attach.h"
+#include "vp/host_bridge/xbee_firmware_link.h"
 #include "vp/platform/soc.h"
 #include "vp/report/html_report.h"
 #include "vp/scenario/scenario.h"

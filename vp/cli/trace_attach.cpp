@@ -13,8 +13,8 @@ void attach_tracer(Soc& soc, trace::Tracer& tracer) {
     soc.cam_rx_right.set_tracer(&tracer);
     soc.harris.set_tracer(&tracer);
     soc.ekf.set_tracer(&tracer);
-    // DDR2 bindings in the order vp/platform/soc.cpp binds its socket (binding i = initiator i).
-    soc.ddr2.set_tracer(&tracer, {"cam_rx_left", "cam_rx_right", "harris", "ekf", "cpu (bus)"});
+    soc.dvi_out.set_tracer(&tracer);
+    soc.ddr2.set_tracer(&tracer, soc.ddr2_initiators());
 }
 
 }  // namespace rvp::cli

@@ -19,6 +19,10 @@ void Soc::declare(config::Registry& registry) {
     registry.add(Clint::config_spec());
     registry.add(Plic::config_spec());
     registry.add(Uart::config_spec());
+    registry.add(Uart::config_spec("xbee_uart", "UART to the robot's XBee module (AXI UART Lite layout)",
+                                   "9600", false, false));
+    registry.add(XBeeModule::config_spec());
+    registry.add(HostBridge::config_spec());
     registry.add(SimCtl::config_spec());
     registry.add(Sccb::config_spec());
     registry.add(Ov7720::config_spec("cam_left"));
@@ -28,6 +32,9 @@ void Soc::declare(config::Registry& registry) {
     registry.add(harris::harris_config_spec());
     registry.add(Encoders::config_spec());
     registry.add(ekf::ekf_config_spec());
+    registry.add(I2c::config_spec("dvi_i2c"));
+    registry.add(Ch7301c::config_spec());
+    registry.add(DviOut::config_spec());
 }
 
 bool Soc::LeftDvp::frame_start(std::uint64_t index, const sc_core::sc_time& at) {
@@ -82,6 +89,11 @@ Soc::Soc(sc_core::sc_module_name name, const config::Settings& settings, RunCont
       clint("clint", settings.section("clint")),
       plic("plic"),
       uart("uart", settings.section("uart")),
+      xbee_uart("xbee_uart", settings.section("xbee_uart")),
+      xbee_link("xbee_link", settings.section("xbee"), seed),
+      xbee_robot("xbee_robot", settings.section("xbee"), XBeeModule::Role::Robot, xbee_link),
+      xbee_pc("xbee_pc", settings.section("xbee"), XBeeModule::Role::Pc, xbee_link),
+      xbee_host("xbee_host", settings.section("xbee_host")),
       simctl("simctl", settings.section("simctl"), run),
       cpu("cpu", settings.section("cpu"), run),
       sccb("sccb", settings.section("sccb")),
@@ -95,16 +107,29 @@ Soc::Soc(sc_core::sc_module_name name, const config::Settings& settings, RunCont
       encoders("encoders", settings.section("encoders"),
                scene ? std::shared_ptr<const world::Trajectory>(scene, &scene->trajectory) : nullptr, seed),
       ekf("ekf", settings.section("ekf"), run, region("ddr2").base, region("ddr2").size, region("ddr2").base,
-          region("ekf_bram").base, region("ekf_bram").size) {
+          region("ekf_bram").base, region("ekf_bram").size),
+      dvi_i2c("dvi_i2c", settings.section("dvi_i2c")),
+      ch7301c("ch7301c", settings.section("ch7301c"), run.output_dir()),
+      dvi_out("dvi_out", settings.section("dvi_out")) {
     cpu.bus.bind(bus.initiators);
     // The DMA masters bind straight to DDR2 controller ports, in priority order (binding i uses port
     // min(i, ddr2.ports - 1); with fixed_priority port 0 wins): the cameras first, since a late
     // capture write loses a frame, the CPU (through the router, bound below) last. They send
     // offsets into DDR2, as the router does.
-    cam_rx_left.memory.bind(ddr2.socket);
-    cam_rx_right.memory.bind(ddr2.socket);
-    harris.dma.bind(ddr2.socket);
-    ekf.dma.bind(ddr2.socket);
+    const auto bind_to_ddr2 = [this](const char* initiator, auto& socket) {
+        socket.bind(ddr2.socket);
+        ddr2_initiators_.emplace_back(initiator);
+    };
+    bind_to_ddr2("cam_rx_left", cam_rx_left.memory);
+    bind_to_ddr2("cam_rx_right", cam_rx_right.memory);
+    bind_to_ddr2("harris", harris.dma);
+    bind_to_ddr2("ekf", ekf.dma);
+    bind_to_ddr2("dvi_out", dvi_out.dma);
+    dvi_out.window_base = region("ddr2").base;
+    dvi_out.ddr2_base = region("ddr2").base;
+    dvi_out.ddr2_size = ddr2.size();
+    dvi_out.encoder = &ch7301c;
+    dvi_i2c.attach(ch7301c);
     cam_rx_left.window_base = region("ddr2").base;
     cam_rx_right.window_base = region("ddr2").base;
     cam_left.sink = &left_dvp_;
@@ -120,10 +145,14 @@ Soc::Soc(sc_core::sc_module_name name, const config::Settings& settings, RunCont
         if (n == "bram") {
             bus.targets.bind(bram.socket);
             size = bram.size();
-        } else if (n == "ddr2") bus.targets.bind(ddr2.socket);
+        } else if (n == "ddr2") {
+            bus.targets.bind(ddr2.socket);
+            ddr2_initiators_.emplace_back("cpu (bus)");
+        }
         else if (n == "clint") bus.targets.bind(clint.socket);
         else if (n == "plic") bus.targets.bind(plic.socket);
         else if (n == "uart") bus.targets.bind(uart.socket);
+        else if (n == "xbee_uart") bus.targets.bind(xbee_uart.socket);
         else if (n == "simctl") bus.targets.bind(simctl.socket);
         else if (n == "sccb") bus.targets.bind(sccb.socket);
         else if (n == "cam_rx_left") bus.targets.bind(cam_rx_left.socket);
@@ -131,6 +160,8 @@ Soc::Soc(sc_core::sc_module_name name, const config::Settings& settings, RunCont
         else if (n == "harris") bus.targets.bind(harris.socket);
         else if (n == "encoders") bus.targets.bind(encoders.socket);
         else if (n == "ekf") bus.targets.bind(ekf.socket);
+        else if (n == "dvi_i2c") bus.targets.bind(dvi_i2c.socket);
+        else if (n == "dvi_out") bus.targets.bind(dvi_out.socket);
         else if (n == "ekf_bram") {
             bus.targets.bind(ekf.bram);
             size = ekf.bram_size();
@@ -143,12 +174,29 @@ Soc::Soc(sc_core::sc_module_name name, const config::Settings& settings, RunCont
     clint.software_irq = [this](bool level) { cpu.set_irq(3, level); };
     plic.external_irq = [this](bool level) { cpu.set_irq(11, level); };
     uart.irq = [this](bool level) { plic.set_source(region("uart").irq, level); };
+    xbee_uart.irq = [this](bool level) { plic.set_source(region("xbee_uart").irq, level); };
+    // The XBee port: TX line -> module DIN, module DOUT -> RX line; RTS/CTS when configured.
+    xbee_uart.tx_line = [this](std::uint8_t b) { xbee_robot.serial_in(b); };
+    xbee_robot.serial_out = [this](std::uint8_t b) { xbee_uart.receive(b); };
+    xbee_robot.cts_changed = [this](bool asserted) { xbee_uart.set_cts(asserted); };
+    if (settings.section("xbee_uart").string("flow_control") == "rtscts") {
+        xbee_robot.enable_rts_flow_control(true);
+        xbee_uart.rts_changed = [this](bool asserted) { xbee_robot.set_rts(asserted); };
+    }
+    // The PC module's serial side: host bytes into its DIN at its byte time, its DOUT to the host.
+    if (xbee_host.enabled()) {
+        xbee_host.to_module = [this](std::uint8_t b) { xbee_pc.serial_in(b); };
+        xbee_host.module_byte_time = [this] { return xbee_pc.byte_time(); };
+        xbee_pc.serial_out = [this](std::uint8_t b) { xbee_host.from_module(b); };
+    }
     sccb.irq = [this](bool level) { plic.set_source(region("sccb").irq, level); };
     cam_rx_left.irq = [this](bool level) { plic.set_source(region("cam_rx_left").irq, level); };
     cam_rx_right.irq = [this](bool level) { plic.set_source(region("cam_rx_right").irq, level); };
     harris.irq = [this](bool level) { plic.set_source(region("harris").irq, level); };
     encoders.irq = [this](bool level) { plic.set_source(region("encoders").irq, level); };
     ekf.irq = [this](bool level) { plic.set_source(region("ekf").irq, level); };
+    dvi_i2c.irq = [this](bool level) { plic.set_source(region("dvi_i2c").irq, level); };
+    dvi_out.irq = [this](bool level) { plic.set_source(region("dvi_out").irq, level); };
 }
 
 namespace {
@@ -247,10 +295,14 @@ nlohmann::ordered_json Soc::metrics() const {
     const nlohmann::ordered_json ekf_metrics = ekf.metrics();
     return {{"cpu", cpu.metrics()},     {"bus", bus.metrics()},     {"bram", bram.metrics()},
             {"ddr2", ddr2.metrics()},   {"clint", clint.metrics()}, {"plic", plic.metrics()},
-            {"uart", uart.metrics()},   {"simctl", simctl.metrics()}, {"sccb", sccb.metrics()},
+            {"uart", uart.metrics()},   {"xbee_uart", xbee_uart.metrics()},
+            {"xbee", {{"robot", xbee_robot.metrics()}, {"pc", xbee_pc.metrics()}, {"link", xbee_link.metrics()}}},
+            {"xbee_host", xbee_host.metrics()},
+            {"simctl", simctl.metrics()}, {"sccb", sccb.metrics()},
             {"cam_left", cam_left.metrics()}, {"cam_right", cam_right.metrics()},
             {"cam_rx_left", cam_rx_left.metrics()}, {"cam_rx_right", cam_rx_right.metrics()},
             {"harris", harris.metrics()}, {"encoders", encoders.metrics()}, {"ekf", ekf_metrics},
+            {"dvi_i2c", dvi_i2c.metrics()}, {"ch7301c", ch7301c.metrics()}, {"dvi_out", dvi_out.metrics()},
             {"fpga_block_ram", block_ram_budget(ekf_metrics)}};
 }
 

@@ -7,25 +7,32 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <systemc>
 
 #include "bus/router.h"
 #include "cam_rx/cam_rx.h"
+#include "ch7301c/ch7301c.h"
 #include "clint/clint.h"
 #include "common/run_control.h"
 #include "cpu/cpu.h"
 #include "ddr2/ddr2.h"
+#include "dvi_out/dvi_out.h"
 #include "ekf/ekf_engine_device.h"
 #include "encoders/encoders.h"
 #include "harris/harris_core.h"
+#include "i2c/i2c.h"
 #include "memory/memory.h"
 #include "ov7720/ov7720.h"
 #include "plic/plic.h"
 #include "sccb/sccb.h"
 #include "simctl/simctl.h"
 #include "uart/uart.h"
+#include "xbee/xbee_link.h"
+#include "xbee/xbee_module.h"
+#include "vp/host_bridge/host_bridge.h"
 #include "vp/config/config.h"
 #include "vp/platform/corner_latency.h"
 
@@ -55,6 +62,9 @@ public:
     bool write_memory(std::uint64_t address, const void* data, std::size_t bytes);
 
     nlohmann::ordered_json metrics() const;
+    // Who is behind each DDR2 socket binding, in binding order (binding i uses controller port
+    // min(i, ddr2.ports - 1)): the DMA masters, then the CPU through the router.
+    const std::vector<std::string>& ddr2_initiators() const { return ddr2_initiators_; }
     // Per camera frame, VSYNC to corners in the firmware, from the capture and Harris run records.
     CornerLatencyReport corner_latency() const;
 
@@ -64,6 +74,11 @@ public:
     Clint clint;
     Plic plic;
     Uart uart;
+    Uart xbee_uart;          // the firmware's port to the robot's XBee module
+    XBeeLink xbee_link;      // the radio between the two modules
+    XBeeModule xbee_robot;   // on the robot, wired to xbee_uart
+    XBeeModule xbee_pc;      // the PC's USB adapter; its serial side belongs to the host bridge
+    HostBridge xbee_host;    // xbee_pc's serial port on the host: pty, tcp, file replay or none
     SimCtl simctl;
     Cpu cpu;
     Sccb sccb;
@@ -81,6 +96,9 @@ public:
     HarrisCore harris;
     Encoders encoders;
     EkfEngine ekf;
+    I2c dvi_i2c;     // the DVI transmitter's I2C bus
+    Ch7301c ch7301c;
+    DviOut dvi_out;
 
 private:
     // cam_left's DVP port: the capture DMA, and the encoders' latch on the frame's VSYNC (so the
@@ -98,6 +116,7 @@ private:
     };
     LeftDvp left_dvp_{cam_rx_left, encoders};
     std::map<std::string, std::uint32_t> firmware_symbols_;
+    std::vector<std::string> ddr2_initiators_;
 
     // The bytes behind [address, address + bytes) if they lie inside one memory, else null.
     std::uint8_t* memory_window(std::uint64_t address, std::size_t bytes) const;

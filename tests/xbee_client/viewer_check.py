@@ -1,0 +1,41 @@
+"""scripts/telemetry-viewer on a running scenario: robot-vp runs xbee_demo (pty), the viewer in
+--headless --frames N mode must connect, exit after N pose updates and leave a PNG plot (and the
+PNG of the image it requested)."""
+import os
+import re
+import subprocess
+import sys
+import threading
+
+source_dir, robot_vp, out_dir = sys.argv[1:4]
+os.makedirs(out_dir, exist_ok=True)
+run = subprocess.Popen([robot_vp, "run", os.path.join(source_dir, "scenarios", "xbee_demo.yaml"), "--quiet",
+                        "--out", out_dir, "--set", "xbee_host.pty_link=" + os.path.join(out_dir, "xbee-pty"),
+                        "--set", "xbee_host.demo_run_time=14s"],
+                       stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
+port = None
+for line in run.stderr:
+    m = re.search(r"xbee_host: pty (\S+)", line)
+    if m:
+        port = m.group(1)
+        break
+threading.Thread(target=lambda: run.stderr.read(), daemon=True).start()
+if not port:
+    sys.exit("FAIL: robot-vp printed no pty")
+frames = 15
+plot_dir = os.path.join(out_dir, "viewer")
+viewer = subprocess.run([sys.executable, os.path.join(source_dir, "scripts", "telemetry-viewer"), "--headless",
+                         "--frames", str(frames), "--out", plot_dir, "--request-image", "left",
+                         "--timeout", "200", port], capture_output=True, text=True, timeout=300)
+print(viewer.stdout, viewer.stderr)
+run.wait(timeout=300)
+if viewer.returncode != 0:
+    sys.exit(f"FAIL: viewer exited {viewer.returncode}")
+m = re.search(r"(\d+) updates", viewer.stdout)
+if not m or int(m.group(1)) < frames:
+    sys.exit("FAIL: viewer did not report the updates it waited for")
+plot = os.path.join(plot_dir, "track.png")
+with open(plot, "rb") as f:
+    if f.read(8) != b"\x89PNG\r\n\x1a\n":
+        sys.exit("FAIL: track.png is not a PNG")
+print("PASS: viewer plot", plot)

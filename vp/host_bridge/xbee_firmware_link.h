@@ -1,0 +1,31 @@
+// The VP's side of xbee_shared.h: fills a firmware's `xbee_link_params` from the scenario before the
+// CPU starts, and turns its `xbee_telemetry_report` (plus the PC-side byte stream) into the
+// report's `xbee.telemetry` metrics when the run ends.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "vp/config/config.h"
+#include "vp/host_bridge/host_bridge.h"
+
+namespace rvp {
+
+using MemoryReader = std::function<bool(std::uint64_t address, void* out, std::size_t bytes)>;
+using MemoryWriter = std::function<bool(std::uint64_t address, const void* data, std::size_t bytes)>;
+
+// Writes xbee_link_params when the firmware has that symbol (returns false otherwise). Throws
+// InputError when the symbol is outside memory.
+bool fill_xbee_link_params(const std::map<std::string, std::uint32_t>& symbols, const config::Settings& settings,
+                           std::uint64_t pc_address64, const MemoryWriter& write);
+
+// `xbee.telemetry`: the firmware's report (if it has one) and what the PC module delivered to the host.
+nlohmann::ordered_json xbee_telemetry_metrics(const std::map<std::string, std::uint32_t>& symbols,
+                                              const config::Settings& settings, const MemoryReader& read,
+                                              const HostBridge& host);
+
+}  // namespace rvp
