@@ -497,7 +497,8 @@ int main(void)
     }
     if (set_up_devices() != 0)
         return 2;
-    slam_overlay_start();  /* without a monitor the robot runs on */
+    if (slam_params.monitor)
+        slam_overlay_start();  /* without a monitor the robot runs on */
     slam_telemetry_init(); /* without xbee_host.enable the link stays off */
 
     for (;;) {

@@ -49,6 +49,8 @@ struct slam_params {
     /* cameras: frame size and the XCLK the firmware programs the PLL for */
     uint32_t width, height, fps, xclk_hz;
     uint64_t stop_after_ns;       /* exit 0 at the first keyframe decision after this simulated time (0: never) */
+    uint32_t monitor;             /* 1: draw the DVI monitor picture (CH7301C + scan-out); 0: no DVI at all */
+    uint32_t reserved;            /* keeps the struct a multiple of 8 bytes on host and target */
 };
 
 /* One keyframe. Times are simulated ns (simctl TIME) when the step finished. */

@@ -88,6 +88,17 @@ function(rvp_slam_scenario name scenario expectations)
 endfunction()
 rvp_slam_scenario(door_approach door_approach 5)
 rvp_slam_scenario(room_loop room_loop 9)
+# The DVI monitor off (slam.monitor = false): no scan-out, and the robot estimates exactly what it
+# does with the monitor on (only DDR2 and CPU timing differ).
+rvp_cli_test(scenario.door_approach_no_monitor 0 "SLAM timeline.*5/5 expectations hold"
+             run ${RVP_SCENARIOS}/door_approach.yaml --set harris.model=tlm --set ekf.model=tlm --set slam.monitor=false
+             --out ${OUT}/door_approach_no_monitor)
+set_tests_properties(scenario.door_approach_no_monitor PROPERTIES FIXTURES_SETUP door_approach_no_monitor TIMEOUT 900)
+add_test(NAME scenario.door_approach_monitor_changes_no_estimate
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/compare_estimates.py
+                 ${OUT}/door_approach_tlm/report.json ${OUT}/door_approach_no_monitor/report.json)
+set_tests_properties(scenario.door_approach_monitor_changes_no_estimate
+                     PROPERTIES FIXTURES_REQUIRED "door_approach_tlm;door_approach_no_monitor")
 
 # SLAM bad input: the run goes on and the report warns; the firmware's limits are exit 2.
 set(SLAM ${CMAKE_CURRENT_SOURCE_DIR}/slam)

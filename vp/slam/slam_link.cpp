@@ -115,6 +115,9 @@ config::ModelSpec slam_config_spec() {
         {"run_time", Kind::Time, "0s", "0s", "1000s", {},
          "simulated time after which the firmware ends the run (exit 0); 0 = no limit"},
         {"camera_fps", Kind::Integer, "30", "1", "60", {}, "frame rate the firmware programs the cameras for"},
+        {"monitor", Kind::Boolean, "true", "", "", {},
+         "draw the DVI monitor picture (cameras, corners, matches, top view) through the CH7301C; false "
+         "leaves the DVI off, which saves the scan-out's DDR2 traffic and the drawing (simulation speed)"},
     };
     return spec;
 }
@@ -177,6 +180,7 @@ slam_params make_params(const config::Settings& settings, const world::Scene& sc
     p.fps = static_cast<std::uint32_t>(slam_section.integer("camera_fps"));
     p.xclk_hz = static_cast<std::uint32_t>(std::lround(settings.section("cam_left").frequency_hz("xclk")));
     p.stop_after_ns = static_cast<std::uint64_t>(slam_section.time_ps("run_time") / 1000);
+    p.monitor = slam_section.boolean("monitor") ? 1u : 0u;
     return p;
 }
 
