@@ -22,10 +22,12 @@ if(RVP_FIRMWARE AND EXISTS ${RVP_VENV_PYTHON})
              COMMAND ${RVP_VENV_PYTHON} ${client} $<TARGET_FILE:robot-vp> ${CMAKE_SOURCE_DIR} ${session_dir} ${check})
     set_tests_properties(${name_${check}} PROPERTIES FIXTURES_REQUIRED digi_xbee_session TIMEOUT 60)
   endforeach()
-  add_test(NAME xbee_client_viewer_headless_writes_plot
-           COMMAND ${RVP_VENV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/viewer_check.py ${CMAKE_SOURCE_DIR}
-                   $<TARGET_FILE:robot-vp> ${CMAKE_CURRENT_BINARY_DIR}/viewer)
-  set_tests_properties(xbee_client_viewer_headless_writes_plot PROPERTIES TIMEOUT 400)
+  foreach(mode IN ITEMS pty tcp)
+    add_test(NAME xbee_client_viewer_headless_writes_plot_over_${mode}
+             COMMAND ${RVP_VENV_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/viewer_check.py ${CMAKE_SOURCE_DIR}
+                     $<TARGET_FILE:robot-vp> ${CMAKE_CURRENT_BINARY_DIR}/viewer_${mode} ${mode})
+    set_tests_properties(xbee_client_viewer_headless_writes_plot_over_${mode} PROPERTIES TIMEOUT 400)
+  endforeach()
 endif()
 
 # No live client: the PC side replayed from a file, the image transfer and telemetry rate in the report.

@@ -1,27 +1,30 @@
-"""scripts/telemetry-viewer on a running scenario: robot-vp runs xbee_demo (pty), the viewer in
---headless --frames N mode must connect, exit after N pose updates and leave a PNG plot (and the
-PNG of the image it requested)."""
+"""scripts/telemetry-viewer on a running scenario: robot-vp runs xbee_demo with the host bridge in
+`mode` (pty: the viewer opens the printed pty; tcp: it connects to the printed tcp:HOST:PORT), the
+viewer in --headless --frames N mode must connect, exit after N pose updates and leave a PNG plot
+(and the PNG of the image it requested)."""
 import os
 import re
 import subprocess
 import sys
 import threading
 
-source_dir, robot_vp, out_dir = sys.argv[1:4]
+source_dir, robot_vp, out_dir, mode = sys.argv[1:5]
 os.makedirs(out_dir, exist_ok=True)
+bridge = (["--set", "xbee_host.pty_link=" + os.path.join(out_dir, "xbee-pty")] if mode == "pty" else
+          ["--set", "xbee_host.mode=tcp", "--set", "xbee_host.port=0"])  # port 0: any free port, printed
 run = subprocess.Popen([robot_vp, "run", os.path.join(source_dir, "scenarios", "xbee_demo.yaml"), "--quiet",
-                        "--out", out_dir, "--set", "xbee_host.pty_link=" + os.path.join(out_dir, "xbee-pty"),
-                        "--set", "xbee_host.demo_run_time=14s"],
+                        "--out", out_dir, "--set", "xbee_host.demo_run_time=14s"] + bridge,
                        stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
+printed = r"xbee_host: pty (\S+)" if mode == "pty" else r"xbee_host: listening on (tcp:\S+)"
 port = None
 for line in run.stderr:
-    m = re.search(r"xbee_host: pty (\S+)", line)
+    m = re.search(printed, line)
     if m:
         port = m.group(1)
         break
 threading.Thread(target=lambda: run.stderr.read(), daemon=True).start()
 if not port:
-    sys.exit("FAIL: robot-vp printed no pty")
+    sys.exit(f"FAIL: robot-vp printed no {mode} endpoint")
 frames = 15
 plot_dir = os.path.join(out_dir, "viewer")
 viewer = subprocess.run([sys.executable, os.path.join(source_dir, "scripts", "telemetry-viewer"), "--headless",
