@@ -103,9 +103,8 @@ TEST(XBeeUartPort, RtsHoldsTheModuleOutputInsteadOfOverrunning) {
     EXPECT_EQ(got, expected);
 }
 
-TEST(XBeeUartPort, UartHonoursCtsSoNoByteIsLostWhenTheRadioFallsBehind) {
-    // 1 kbit/s air time and a 64-byte module buffer: six 20-byte packets outrun the radio.
-    PortBench b{{{"flow_control", "rtscts"}}, {{"air_rate", "1000"}, {"serial_buffer", "64"}}};
+// Six Series 1 TX16 requests (frame IDs 1..6, to 0x0001) of 20 payload bytes each, back to back.
+static Bytes six_tx16_frames() {
     Bytes stream;
     for (int i = 0; i < 6; ++i) {
         Bytes tx = {0x01, static_cast<std::uint8_t>(i + 1), 0x00, 0x01, 0x00};
@@ -113,7 +112,13 @@ TEST(XBeeUartPort, UartHonoursCtsSoNoByteIsLostWhenTheRadioFallsBehind) {
         const Bytes f = frame(tx);
         stream.insert(stream.end(), f.begin(), f.end());
     }
-    b.firmware_send(stream, 4.0);
+    return stream;
+}
+
+TEST(XBeeUartPort, UartHonoursCtsSoNoByteIsLostWhenTheRadioFallsBehind) {
+    // 1 kbit/s air time and a 64-byte module buffer: six 20-byte packets outrun the radio.
+    PortBench b{{{"flow_control", "rtscts"}}, {{"air_rate", "1000"}, {"serial_buffer", "64"}}};
+    b.firmware_send(six_tx16_frames(), 4.0);
     EXPECT_GT(b.uart->metrics()["cts_stalls"].get<int>(), 0);
     EXPECT_GT(b.robot->metrics()["cts_deasserted"].get<int>(), 0);
     EXPECT_EQ(b.robot->metrics()["serial_in_dropped"], 0);
@@ -122,14 +127,7 @@ TEST(XBeeUartPort, UartHonoursCtsSoNoByteIsLostWhenTheRadioFallsBehind) {
 
 TEST(XBeeUartPort, WithoutFlowControlTheSameStreamLosesBytesInTheModule) {
     PortBench b{{{"flow_control", "none"}}, {{"air_rate", "1000"}, {"serial_buffer", "64"}}};
-    Bytes stream;
-    for (int i = 0; i < 6; ++i) {
-        Bytes tx = {0x01, static_cast<std::uint8_t>(i + 1), 0x00, 0x01, 0x00};
-        tx.insert(tx.end(), 20, static_cast<std::uint8_t>('0' + i));
-        const Bytes f = frame(tx);
-        stream.insert(stream.end(), f.begin(), f.end());
-    }
-    b.firmware_send(stream, 4.0);
+    b.firmware_send(six_tx16_frames(), 4.0);
     EXPECT_EQ(b.uart->metrics()["cts_stalls"], 0);
     EXPECT_GT(b.robot->metrics()["serial_in_dropped"].get<int>(), 0);
     EXPECT_LT(b.pc->metrics()["rf_packets_received"].get<int>(), 6);

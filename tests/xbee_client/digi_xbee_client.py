@@ -11,7 +11,6 @@ CTest fixture); the other commands each check one aspect of that session.
 """
 import json
 import os
-import re
 import subprocess
 import sys
 import threading
@@ -20,6 +19,8 @@ import time
 from PIL import Image
 from digi.xbee.devices import RemoteXBeeDevice, XBeeDevice
 from digi.xbee.models.address import XBee64BitAddress
+
+import xbee_demo_run
 
 SCALE_SHIFT = 3          # 80x60: 9600 bytes of RGB555, about 13 s at 9600 baud
 REQUEST_ID = 42
@@ -38,21 +39,9 @@ def session(robot_vp, source_dir, out_dir, t):
     image = Image.open(os.path.join(shared, "opencv-stereo", "aloeL.jpg")).convert("RGB").resize((640, 480))
     image.save(picture)  # PNG: lossless, so the VP's decoder sees exactly these pixels
 
-    cmd = [robot_vp, "run", os.path.join(source_dir, "scenarios", "xbee_demo.yaml"), "--quiet", "--out", out_dir,
-           "--set", "cam_left.source=files", "--set", "cam_left.images=" + picture,
-           "--set", "xbee_host.pty_link=" + os.path.join(out_dir, "xbee-pty"),
-           "--set", "xbee_host.demo_run_time=12s"]
-    run = subprocess.Popen(cmd, stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
-    port = None
-    for line in run.stderr:
-        m = re.search(r"xbee_host: pty (\S+)", line)
-        if m:
-            port = m.group(1)
-            break
-    if not port:
-        fail("robot-vp printed no pty path")
-    # Drain robot-vp's pipes so it never blocks on them.
-    threading.Thread(target=lambda: run.stderr.read(), daemon=True).start()
+    run, port = xbee_demo_run.start(robot_vp, source_dir, out_dir,
+                                    ["cam_left.source=files", "cam_left.images=" + picture,
+                                     "xbee_host.demo_run_time=12s"], keep_stdout=True)
     stdout_text = []
     threading.Thread(target=lambda: stdout_text.append(run.stdout.read()), daemon=True).start()
 

@@ -6,25 +6,12 @@ import os
 import re
 import subprocess
 import sys
-import threading
+
+import xbee_demo_run
 
 source_dir, robot_vp, out_dir, mode = sys.argv[1:5]
 os.makedirs(out_dir, exist_ok=True)
-bridge = (["--set", "xbee_host.pty_link=" + os.path.join(out_dir, "xbee-pty")] if mode == "pty" else
-          ["--set", "xbee_host.mode=tcp", "--set", "xbee_host.port=0"])  # port 0: any free port, printed
-run = subprocess.Popen([robot_vp, "run", os.path.join(source_dir, "scenarios", "xbee_demo.yaml"), "--quiet",
-                        "--out", out_dir, "--set", "xbee_host.demo_run_time=14s"] + bridge,
-                       stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
-printed = r"xbee_host: pty (\S+)" if mode == "pty" else r"xbee_host: listening on (tcp:\S+)"
-port = None
-for line in run.stderr:
-    m = re.search(printed, line)
-    if m:
-        port = m.group(1)
-        break
-threading.Thread(target=lambda: run.stderr.read(), daemon=True).start()
-if not port:
-    sys.exit(f"FAIL: robot-vp printed no {mode} endpoint")
+run, port = xbee_demo_run.start(robot_vp, source_dir, out_dir, ["xbee_host.demo_run_time=14s"], mode)
 frames = 15
 plot_dir = os.path.join(out_dir, "viewer")
 viewer = subprocess.run([sys.executable, os.path.join(source_dir, "scripts", "telemetry-viewer"), "--headless",

@@ -201,7 +201,7 @@ int run(const RunOptions& options) {
 
     RunControl control;
     // Models that write files (the DVI frames) put them next to the report.
-    control.set_output_dir((options.out_dir.empty() ? fs::path("out") / scenario.name : fs::path(options.out_dir)).string());
+    control.set_output_dir(out.string());
     std::unique_ptr<Soc> soc;
     std::unique_ptr<trace::Tracer> tracer;  // after soc: destroyed first (its closers use the models)
     slam_params slam{};
