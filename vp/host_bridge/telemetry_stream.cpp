@@ -4,6 +4,7 @@
 #include <string>
 
 #include "telemetry.h"
+#include "xbee/xbee_frame.h"
 
 namespace rvp {
 
@@ -11,44 +12,20 @@ std::vector<TelemetryMessage> telemetry_messages(const std::vector<std::uint8_t>
                                                  const std::vector<sc_core::sc_time>& times, int api_mode,
                                                  std::uint64_t& bad_frames) {
     std::vector<TelemetryMessage> out;
-    std::vector<std::uint8_t> frame;  // unescaped bytes after the delimiter
-    bool in_frame = false, escaped = false;
-    auto finish = [&](std::size_t index) {
-        if (frame.size() < 3) return false;
-        const std::size_t length = (std::size_t{frame[0]} << 8) | frame[1];
-        if (frame.size() < length + 3) return false;
-        std::uint8_t sum = 0;
-        for (std::size_t i = 2; i < length + 3; ++i) sum = static_cast<std::uint8_t>(sum + frame[i]);
-        if (sum != 0xFF || length == 0) {
-            ++bad_frames;
-            return true;
-        }
-        const std::uint8_t api = frame[2];
-        const std::size_t fixed = api == 0x90 ? 12 : api == 0x80 ? 11 : api == 0x81 ? 5 : 0;
-        if (fixed && length >= fixed)
-            out.push_back({times[index], std::vector<std::uint8_t>(frame.begin() + 2 + fixed, frame.begin() + 2 + length)});
-        return true;
-    };
+    // The module's own frame decoder: the PC side sees the frames exactly as a host library would.
+    XBeeFrameDecoder decoder(0x100, api_mode == 2);
     for (std::size_t i = 0; i < bytes.size(); ++i) {
-        std::uint8_t b = bytes[i];
-        if (b == 0x7E) {
-            if (in_frame && !frame.empty()) ++bad_frames;  // cut short by a new delimiter
-            frame.clear();
-            in_frame = true;
-            escaped = false;
+        const XBeeFrameDecoder::Result r = decoder.feed(bytes[i]);
+        if (r.event == XBeeFrameDecoder::Event::None) continue;
+        if (r.event != XBeeFrameDecoder::Event::Frame) {
+            ++bad_frames;
             continue;
         }
-        if (!in_frame) continue;
-        if (api_mode == 2 && b == 0x7D) {
-            escaped = true;
-            continue;
-        }
-        if (escaped) {
-            b ^= 0x20;
-            escaped = false;
-        }
-        frame.push_back(b);
-        if (finish(i)) in_frame = false;
+        // RX frames carry the telemetry payload after their fixed fields (source address, options).
+        const std::uint8_t api = r.data[0];
+        const std::size_t fixed = api == xbee::zb_receive ? 12 : api == xbee::rx64 ? 11 : api == xbee::rx16 ? 5 : 0;
+        if (fixed && r.data.size() >= fixed)
+            out.push_back({times[i], std::vector<std::uint8_t>(r.data.begin() + static_cast<std::ptrdiff_t>(fixed), r.data.end())});
     }
     return out;
 }
