@@ -4,13 +4,12 @@
 
 #include "common/input_error.h"
 #include "vp/host_bridge/telemetry_stream.h"
+#include "xbee/xbee_link.h"
 #include "xbee_shared.h"
 
 namespace rvp {
 
 namespace {
-// The series' RF payload limit (peripherals.md 4.4): Series 1 100 bytes, ZigBee NP 84.
-std::uint32_t payload_limit(int series) { return series == 1 ? 100 : 84; }
 int series_of(const config::Settings& settings) { return std::stoi(settings.section("xbee").string("series")); }
 }  // namespace
 
@@ -26,7 +25,7 @@ bool fill_xbee_link_params(const std::map<std::string, std::uint32_t>& symbols, 
     p.series = static_cast<std::uint32_t>(series_of(settings));
     p.api_mode = static_cast<std::uint32_t>(xbee.integer("api_mode"));
     p.baud = static_cast<std::uint32_t>(xbee.baud("baud"));
-    p.max_payload = payload_limit(static_cast<int>(p.series));
+    p.max_payload = static_cast<std::uint32_t>(XBeeLink::payload_limit(static_cast<int>(p.series)));
     p.pc_address64 = pc_address64;
     p.run_ms = static_cast<std::uint32_t>(host.time_ps("demo_run_time") / 1000000000);
     if (p.enabled && p.api_mode == 0)
