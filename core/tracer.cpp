@@ -246,6 +246,11 @@ Event Tracer::instant(const Track& track, std::string_view name, const sc_core::
     return Event(this);
 }
 
+Event Tracer::counter(const Track& track, std::string_view name, const sc_core::sc_time& at) {
+    begin_event(track, name, 'C', at);
+    return Event(this);
+}
+
 void Tracer::end_event(bool has_args) {
     put(has_args ? "}}" : "}");
     ++events_;

@@ -88,6 +88,10 @@ public:
     Event span(const Track& track, std::string_view name, const sc_core::sc_time& start, const sc_core::sc_time& end);
     // A point in time on a track ("ph":"i", thread scope).
     Event instant(const Track& track, std::string_view name, const sc_core::sc_time& at);
+    // A counter sample ("ph":"C"): Perfetto draws one counter track per argument, named
+    // "<name> <argument>" in the process of `track`; each value holds from `at` to the next sample
+    // of the same name. Give the arguments as numbers (bandwidth, fill level, ratio).
+    Event counter(const Track& track, std::string_view name, const sc_core::sc_time& at);
 
     // Called by finish(), in registration order, before the file is closed: a model ends the span
     // it still has open (the CPU's busy or WFI span, the firmware's phase).

@@ -78,7 +78,8 @@ TEST(Tracer, WritesTraceEventJsonWithExactMicrosecondTimestamps) {
             .arg("why", "quote \" and \\ and\nnewline");
         tracer.instant(c, "machine external interrupt", sc_time(2, SC_US));
         tracer.span(c, "backwards", sc_time(5, SC_US), sc_time(4, SC_US));  // written as zero length
-        EXPECT_EQ(tracer.events(), 3u);
+        tracer.counter(a, "bandwidth MB/s", sc_time(3, SC_US)).arg("read", 12.5).arg("write", 0u);
+        EXPECT_EQ(tracer.events(), 4u);
         tracer.finish(sc_time(10, SC_US));
     }
     const std::string text = read_text(path);
@@ -102,6 +103,12 @@ TEST(Tracer, WritesTraceEventJsonWithExactMicrosecondTimestamps) {
     const auto instants = events(trace, "i");
     ASSERT_EQ(instants.size(), 1u);
     EXPECT_EQ(instants[0]["s"], "t");
+    const auto counters = events(trace, "C");
+    ASSERT_EQ(counters.size(), 1u);
+    EXPECT_EQ(counters[0]["name"], "bandwidth MB/s");
+    EXPECT_EQ(counters[0]["pid"], spans[0]["pid"]);  // in the process of the track it was given
+    EXPECT_DOUBLE_EQ(counters[0]["args"]["read"].get<double>(), 12.5);
+    EXPECT_EQ(counters[0]["args"]["write"], 0);
     // Every process and thread is named; names map back to the tracks used.
     std::map<std::pair<int, int>, std::string> threads;
     std::map<int, std::string> processes;
