@@ -19,6 +19,7 @@
 #include <tlm>
 #include <tlm_utils/simple_target_socket.h>
 
+#include "models/common/debug_access_time.h"
 #include "models/common/register_bank.h"
 
 namespace rvp {
@@ -57,7 +58,15 @@ private:
         registers.transport(trans);
         access_delay_ = sc_core::SC_ZERO_TIME;
     }
-    unsigned transport_dbg(tlm::tlm_generic_payload& trans) { return registers.debug_transport(trans); }
+    // A debug access happens at the initiator's local time when it says so (debug_access_time.h),
+    // so time-derived registers (mtime) show what the firmware would read now.
+    unsigned transport_dbg(tlm::tlm_generic_payload& trans) {
+        const auto* at = trans.get_extension<DebugAccessTime>();
+        access_delay_ = at ? at->offset : sc_core::SC_ZERO_TIME;
+        const unsigned bytes = registers.debug_transport(trans);
+        access_delay_ = sc_core::SC_ZERO_TIME;
+        return bytes;
+    }
 
     sc_core::sc_time access_delay_;
 };

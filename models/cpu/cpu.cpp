@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/log.h"
+#include "models/common/debug_access_time.h"
 #include "models/cpu/fpu32.h"
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
@@ -369,6 +370,11 @@ sc_core::sc_time Cpu::time_from_ticks(std::uint64_t ticks) const { return sc_cor
 std::uint64_t Cpu::raw_cycles() const { return sync_base_ticks_ / period_ticks_ + local_cycles_; }
 
 std::uint64_t Cpu::cycles() const { return raw_cycles(); }
+
+sc_core::sc_time Cpu::local_time() const {
+    // Inside WFI the kernel time runs on from the last sync while the local cycle count stands.
+    return time_from_ticks(std::max(sync_base_ticks_ + local_cycles_ * period_ticks_, now_ticks()));
+}
 
 std::uint32_t Cpu::cycles_from_time(const sc_core::sc_time& t) const {
     const auto ticks = static_cast<std::uint64_t>(t.value());
@@ -1766,7 +1772,11 @@ bool Cpu::read_memory(std::uint32_t address, std::uint8_t* data, std::size_t len
     t.set_data_ptr(data);
     t.set_data_length(static_cast<unsigned>(length));
     t.set_streaming_width(static_cast<unsigned>(length));
-    return bus->transport_dbg(t) == length;
+    DebugAccessTime at(local_time() - sc_core::sc_time_stamp());
+    t.set_extension(&at);
+    const bool ok = bus->transport_dbg(t) == length;
+    t.clear_extension(&at);
+    return ok;
 }
 
 bool Cpu::write_memory(std::uint32_t address, const std::uint8_t* data, std::size_t length) {
@@ -1777,7 +1787,10 @@ bool Cpu::write_memory(std::uint32_t address, const std::uint8_t* data, std::siz
     t.set_data_ptr(copy.data());
     t.set_data_length(static_cast<unsigned>(length));
     t.set_streaming_width(static_cast<unsigned>(length));
+    DebugAccessTime at(local_time() - sc_core::sc_time_stamp());
+    t.set_extension(&at);
     const bool ok = bus->transport_dbg(t) == length;
+    t.clear_extension(&at);
     if (length > 0) invalidate_code(address, static_cast<std::uint32_t>(length));
     return ok;
 }

@@ -78,6 +78,8 @@ public:
     std::uint32_t f(unsigned i) const { return i < 32 ? f_[i] : 0; }
     std::uint64_t instructions() const { return instret_; }
     std::uint64_t cycles() const;
+    // The CPU's local time: SystemC time plus what the current quantum has run ahead of it.
+    sc_core::sc_time local_time() const;
     // Side-effect-free CSR read; false for a CSR that does not exist.
     bool read_csr(std::uint16_t number, std::uint32_t& value) const;
 

@@ -25,6 +25,8 @@ constexpr const char* kComponent = "gdb";
 constexpr std::size_t kPacketSize = 0x4000;
 // Largest memory block one 'm' reply carries (two hex digits a byte must fit in kPacketSize).
 constexpr std::uint32_t kMaxMemoryReply = kPacketSize / 2 - 16;
+// Text bytes per monitor output packet ('O' and two hex digits a byte within kPacketSize).
+constexpr std::size_t kMonitorChunk = kPacketSize / 2 - 16;
 // Ctrl-C needs a system call to notice; polling at most this often keeps the CPU loop cheap.
 constexpr auto kInterruptPollPeriod = std::chrono::milliseconds(2);
 constexpr unsigned kCallsPerClockCheck = 32;
@@ -350,6 +352,7 @@ GdbServer::Outcome GdbServer::handle_query(const std::string& packet) {
         no_ack_ = true;
         return {std::nullopt, std::nullopt};
     }
+    if (starts_with(text, "qRcmd,")) return {monitor(text.substr(6)), std::nullopt};
     if (starts_with(text, "qXfer:features:read:")) return {features_read(text.substr(20)), std::nullopt};
     if (text == "qC") return {std::string("QC1"), std::nullopt};
     // 1: gdb attached to a running system, so quitting gdb detaches and the run goes on.
@@ -524,6 +527,57 @@ std::string GdbServer::features_read(std::string_view args) {
     const std::size_t count = std::min<std::size_t>(length, xml.size() - offset);
     const bool last = offset + count >= xml.size();
     return (last ? "l" : "m") + rsp::escape_binary(std::string_view(xml).substr(offset, count));
+}
+
+void GdbServer::add_monitor_command(MonitorCommand command) { monitor_commands_.push_back(std::move(command)); }
+
+std::string GdbServer::monitor_help() const {
+    std::size_t width = 4;
+    for (const MonitorCommand& c : monitor_commands_) width = std::max(width, c.usage.size());
+    std::string text = "robot-vp monitor commands:\n";
+    auto line = [&](const std::string& usage, const std::string& help) {
+        text += "  " + usage + std::string(width + 2 - usage.size(), ' ') + help + "\n";
+    };
+    for (const MonitorCommand& c : monitor_commands_) line(c.usage, c.help);
+    line("help", "this list");
+    return text;
+}
+
+std::string GdbServer::monitor(std::string_view hex_command) {
+    // qRcmd,HEX: the command line as typed after `monitor`; the output goes as O packets, which
+    // gdb prints, and OK ends the command.
+    std::vector<std::uint8_t> bytes;
+    if (!rsp::from_hex(hex_command, bytes)) return kErrorSyntax;
+    const std::string line(bytes.begin(), bytes.end());
+    const auto name_start = line.find_first_not_of(' ');
+    const auto name_end = line.find(' ', name_start);
+    const std::string name = name_start == std::string::npos ? "" : line.substr(name_start, name_end - name_start);
+    const auto args_start = name_end == std::string::npos ? std::string::npos : line.find_first_not_of(' ', name_end);
+    const std::string args = args_start == std::string::npos ? "" : line.substr(args_start);
+    std::string output;
+    if (name.empty() || name == "help") {
+        output = monitor_help();
+    } else {
+        const auto it = std::find_if(monitor_commands_.begin(), monitor_commands_.end(),
+                                     [&](const MonitorCommand& c) { return c.name == name; });
+        if (it == monitor_commands_.end()) {
+            output = "unknown monitor command '" + name + "'\n" + monitor_help();
+        } else {
+            try {
+                output = it->run(args);
+            } catch (const InputError& e) {
+                output = std::string("monitor ") + name + ": " + e.what() + "\n";
+            }
+        }
+    }
+    if (!output.empty() && output.back() != '\n') output += '\n';
+    // Console output packets (O + hex), each within the packet size, then the end of the command.
+    for (std::size_t at = 0; at < output.size(); at += kMonitorChunk) {
+        const std::size_t count = std::min(kMonitorChunk, output.size() - at);
+        if (!send_packet("O" + rsp::to_hex(reinterpret_cast<const std::uint8_t*>(output.data() + at), count)))
+            return "OK";  // the client is gone; nobody reads the reply
+    }
+    return "OK";
 }
 
 std::string GdbServer::stop_reply(const HaltEvent& event) {

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -15,6 +16,16 @@
 #include "models/gdb/rsp_codec.h"
 
 namespace rvp {
+
+// A `monitor` command (gdb's qRcmd): `monitor NAME ARGS` runs `run(ARGS)`, whose text gdb prints.
+// `run` is called on the CPU's thread while it is halted; it throws InputError for bad arguments
+// (the message is shown to the user).
+struct MonitorCommand {
+    std::string name;
+    std::string usage;  // e.g. "regs DEVICE"
+    std::string help;   // one line
+    std::function<std::string(const std::string& args)> run;
+};
 
 class GdbServer : public Debugger {
 public:
@@ -30,6 +41,8 @@ public:
     // connects. Call before the CPU's first instruction; the CPU then calls halted({Attached}).
     void wait_for_client();
     bool connected() const { return client_fd_ >= 0; }
+    // Adds a monitor command; `monitor help` (built in) lists them in the order added.
+    void add_monitor_command(MonitorCommand command);
 
     ResumeAction halted(const HaltEvent& event) override;
     bool interrupt_requested() override;
@@ -59,6 +72,8 @@ private:
     std::string read_memory(std::string_view args);
     std::string write_memory(std::string_view args, bool binary);
     std::string features_read(std::string_view args);
+    std::string monitor(std::string_view hex_command);
+    std::string monitor_help() const;
     std::string stop_reply(const HaltEvent& event);
     const std::string& target_xml();
 
@@ -82,6 +97,7 @@ private:
     std::string last_stop_reply_ = "S05";
     std::vector<InsertedPoint> inserted_;
     std::string target_xml_;
+    std::vector<MonitorCommand> monitor_commands_;
     std::chrono::steady_clock::time_point next_poll_{};
     unsigned calls_since_clock_check_ = 0;
 };

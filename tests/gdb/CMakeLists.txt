@@ -10,7 +10,7 @@ endif()
 # The session needs the cross-compiled demo, gdb-multiarch and a python3; without them it is
 # shown as skipped rather than dropped.
 if(RVP_FIRMWARE AND RVP_GDB_MULTIARCH AND RVP_SYSTEM_PYTHON)
-  foreach(mode session disconnect)
+  foreach(mode session disconnect devices)
     add_test(NAME gdb_${mode}_gdb_demo
       COMMAND ${RVP_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/gdb_session_test.py
         --mode ${mode}

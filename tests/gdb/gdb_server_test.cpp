@@ -454,6 +454,51 @@ TEST_F(GdbServerTest, OtherEndsOfTheRunReportAKill) {
     finish_cpu();
 }
 
+// `monitor LINE` as gdb sends it (qRcmd, the line hex-encoded): the output packets' text, then "OK".
+std::string monitor(Client& client, const std::string& line) {
+    client.send_packet("qRcmd," + rvp::rsp::to_hex(reinterpret_cast<const std::uint8_t*>(line.data()), line.size()));
+    std::string text;
+    for (std::string packet = client.read_packet(); packet != "OK"; packet = client.read_packet()) {
+        if (packet.empty() || packet[0] != 'O' || packet.size() > 0x4000)
+            throw std::runtime_error("not an output packet within PacketSize: " + packet.substr(0, 40));
+        std::vector<std::uint8_t> bytes;
+        if (!rvp::rsp::from_hex(std::string_view(packet).substr(1), bytes))
+            throw std::runtime_error("output packet is not hex: " + packet.substr(0, 40));
+        text.append(bytes.begin(), bytes.end());
+    }
+    return text;
+}
+
+TEST_F(GdbServerTest, MonitorCommandsAnswerWithOutputPacketsThenOk) {
+    start([this](GdbServer& s) {
+        s.add_monitor_command({"pc", "pc", "the pc in hex",
+                               [this](const std::string&) { return rvp::rsp::le32_hex(target_.registers[32]); }});
+        s.add_monitor_command({"fill", "fill N", "N bytes of output",
+                               [](const std::string& args) { return std::string(std::stoul(args), 'x'); }});
+        s.add_monitor_command({"refuse", "refuse", "always a bad argument", [](const std::string&) -> std::string {
+                                   throw rvp::InputError("that is not allowed");
+                               }});
+        actions_.push_back(s.halted({HaltReason::Attached, 0, {}}));
+    });
+    client_->start_no_ack();
+    EXPECT_EQ(monitor(*client_, "pc"), "20202020\n");  // a newline is added to output that lacks one
+    // Longer than one packet: split over several, nothing lost.
+    EXPECT_EQ(monitor(*client_, "  fill   20000"), std::string(20000, 'x') + "\n");
+    EXPECT_EQ(monitor(*client_, "refuse"), "monitor refuse: that is not allowed\n");
+    const std::string help = monitor(*client_, "help");
+    EXPECT_EQ(help,
+              "robot-vp monitor commands:\n"
+              "  pc      the pc in hex\n"
+              "  fill N  N bytes of output\n"
+              "  refuse  always a bad argument\n"
+              "  help    this list\n");
+    EXPECT_EQ(monitor(*client_, ""), help);
+    EXPECT_EQ(monitor(*client_, "nope 1"), "unknown monitor command 'nope'\n" + help);
+    EXPECT_EQ(client_->ask("qRcmd,zz"), "E01");
+    EXPECT_EQ(client_->ask("D"), "OK");
+    finish_cpu();
+}
+
 TEST(GdbServerPort, BusyPortIsAClearInputError) {
     RecordingTarget target;
     GdbServer first(0, target);

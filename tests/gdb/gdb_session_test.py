@@ -6,10 +6,14 @@
                    script checks gdb's output and that robot-vp exits with code 0.
 --mode disconnect: a bare RSP client stops at a breakpoint, resumes the CPU and drops the
                    connection at once; the run must finish on its own with exit code 0.
+--mode devices:    gdb's x on device registers (UART STAT and RX FIFO, CLINT mtime) and every
+                   monitor command (time, regs, stats, mark, help), checked against each other, the
+                   CLINT rate and the --trace file; reading RX through gdb must not pop it.
 
 Every wait is bounded, so a broken stub fails the test instead of hanging CI.
 """
 import argparse
+import json
 import os
 import re
 import socket
@@ -39,12 +43,12 @@ def free_port():
 class RobotVp:
     """robot-vp in the background, its output collected by reader threads."""
 
-    def __init__(self, args, port):
+    def __init__(self, args, port, extra):
         self.lines = []
         self.ready = threading.Event()
         self.port = port
         self.process = subprocess.Popen(
-            [args.robot_vp, "run", args.scenario, "--gdb", str(port)], cwd=args.workdir,
+            [args.robot_vp, "run", args.scenario, "--gdb", str(port)] + extra, cwd=args.workdir,
             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         self.reader = threading.Thread(target=self._read, daemon=True)
         self.reader.start()
@@ -84,10 +88,10 @@ class RobotVp:
             self.process.wait()
 
 
-def start_robot_vp(args):
+def start_robot_vp(args, extra=()):
     # Another process may grab the probed port first; a fresh one fixes that.
     for _ in range(3):
-        vp = RobotVp(args, free_port())
+        vp = RobotVp(args, free_port(), list(extra))
         if vp.wait_ready():
             return vp
         if "cannot listen" not in vp.output():
@@ -257,10 +261,128 @@ def disconnect(args):
     print(f"PASS: client vanished mid-run on port {vp.port}; robot-vp ran to exit code 0")
     print(vp.output())
 
+# The UART's and the CLINT's registers (models/uart/uart_regs.def, models/clint/clint_regs.def at
+# the bases of vp/address_map.def) and the CLINT's default rate.
+UART_RX_FIFO, UART_STAT = 0x40600000, 0x40600008
+CLINT_MTIME = 0x0200BFF8
+CLINT_HZ = 10_000_000
+RX_VALID, TX_EMPTY = 0x1, 0x4
+
+
+def time_ps(text):
+    """robot-vp's time format (config::format_time_ps): a number and ps/ns/us/ms/s."""
+    match = re.fullmatch(r"([0-9.]+)(ps|ns|us|ms|s)", text)
+    scale = {"ps": 1, "ns": 10**3, "us": 10**6, "ms": 10**9, "s": 10**12}[match.group(2)]
+    return round(float(match.group(1)) * scale)
+
+
+def devices(args):
+    trace = os.path.join(args.workdir, "trace.json")
+    # Two bytes arrive at the UART from t=0 (87 us each at 115200 baud); gdb_demo never reads them,
+    # so at its exit (after ~2.7 ms of console output) both wait in the RX FIFO.
+    vp = start_robot_vp(args, ["--set", "uart.rx_input=ab", "--trace", trace, "--out", os.path.join(args.workdir, "out")])
+    commands = [
+        "set architecture riscv:rv32",
+        "set confirm off",
+        f"target remote 127.0.0.1:{vp.port}",
+        "break gdb_demo_step",
+        "continue",
+        "echo ---first\\n",
+        f"x/2wx {CLINT_MTIME:#x}",
+        "monitor time",
+        "disable 1",
+        "break rvp_simctl_exit",
+        "continue",
+        "echo ---exit\\n",
+        f"x/wx {UART_RX_FIFO:#x}",
+        f"x/wx {UART_RX_FIFO:#x}",
+        f"x/wx {UART_STAT:#x}",
+        f"x/2wx {CLINT_MTIME:#x}",
+        "monitor time",
+        "monitor regs uart",
+        "monitor regs clint",
+        "monitor regs nosuchdevice",
+        "monitor stats",
+        "monitor mark gdb was here",
+        "monitor help",
+        "delete",
+        "continue",
+    ]
+    code, out = run_gdb(args, commands)
+    vp_code = vp.wait_exit() if code is not None else (vp.stop() or "killed")
+    outputs = (("gdb", out), ("robot-vp", vp.output()))
+    if code is None:
+        fail(f"gdb did not finish within {GDB_TIMEOUT_S} s", *outputs)
+    if "---exit" not in out:
+        fail("gdb did not reach rvp_simctl_exit", *outputs)
+    first, last = out.split("---first", 1)[1].split("---exit", 1)
+
+    def words(text, address):
+        match = re.search(rf"{address:#x}[^:]*:\s+((?:0x[0-9a-f]{{8}}\s*)+)", text)
+        if not match:
+            fail(f"no x output at {address:#x}", *outputs)
+        return [int(w, 16) for w in match.group(1).split()]
+
+    def monitor_time(text):
+        match = re.search(r"simulated time (\S+) \(the CPU's; SystemC kernel at (\S+)\)\s+"
+                          r"cycles (\d+), instructions (\d+)", text)
+        if not match:
+            fail("no 'monitor time' output", *outputs)
+        return time_ps(match.group(1)), time_ps(match.group(2)), int(match.group(4))
+
+    # mtime through x is the CLINT's count at the CPU's own time, the time monitor time shows (the
+    # same instant, so exact); the kernel lags the CPU by up to a quantum, which made x read 0.
+    for part in (first, last):
+        low, high = words(part, CLINT_MTIME)
+        cpu_ps, kernel_ps, _ = monitor_time(part)
+        expected = cpu_ps * CLINT_HZ // 10**12
+        if (high << 32 | low) != expected:
+            fail(f"x on mtime shows {high << 32 | low}, expected {expected} at {cpu_ps} ps", *outputs)
+        if kernel_ps > cpu_ps:
+            fail(f"SystemC time {kernel_ps} ps is ahead of the CPU's {cpu_ps} ps", *outputs)
+    first_mtime = words(first, CLINT_MTIME)[0]
+    if first_mtime == 0:
+        fail("mtime reads 0 at the first breakpoint", *outputs)
+    # Reading RX twice shows the same head byte: the debugger does not pop the FIFO.
+    rx = re.findall(rf"{UART_RX_FIFO:#x}[^:]*:\s+(0x[0-9a-f]{{8}})", last)
+    if [int(v, 16) for v in rx] != [ord("a"), ord("a")]:
+        fail(f"x on RX_FIFO read {rx}, expected 'a' (0x61) twice", *outputs)
+    stat = words(last, UART_STAT)[0]
+    if stat & (RX_VALID | TX_EMPTY) != RX_VALID | TX_EMPTY:
+        fail(f"UART STAT is {stat:#x}, expected RX_VALID and TX_EMPTY set", *outputs)
+    # monitor regs: the same values by register name, write-only registers without one.
+    regs = dict(re.findall(r"^\s+(\w+)\s+\+0x[0-9a-f]{4}\s+(0x[0-9a-f]{8}|-{10})\s", last, re.M))
+    if regs.get("RX_FIFO") != "0x00000061" or regs.get("STAT") != f"{stat:#010x}" or regs.get("TX_FIFO") != "-" * 10:
+        fail(f"monitor regs uart shows {regs}", *outputs)
+    if int(regs.get("MTIME_LO", "0x0"), 16) != words(last, CLINT_MTIME)[0]:
+        fail(f"monitor regs clint shows MTIME_LO {regs.get('MTIME_LO')}, x showed {words(last, CLINT_MTIME)[0]}", *outputs)
+    if "no register device 'nosuchdevice' (devices: " not in last or "uart, xbee_uart)" not in last:
+        fail("monitor regs of an unknown device does not list the devices", *outputs)
+    # monitor stats: the CPU's counters agree with monitor time's.
+    cpu_ps, _, instructions = monitor_time(last)
+    if f"cpu.instructions = {instructions}\n" not in last or "ddr2.reads = " not in last:
+        fail(f"monitor stats lacks cpu.instructions = {instructions} or ddr2.reads", *outputs)
+    for command in ("time", "regs DEVICE", "stats", "mark TEXT", "help"):
+        if not re.search(rf"^  {re.escape(command)}\s+\S", last, re.M):
+            fail(f"monitor help does not list {command!r}", *outputs)
+    if "[Inferior 1 (Remote target) exited normally]" not in out and "exited normally" not in out:
+        fail("the firmware did not exit normally", *outputs)
+    if vp_code != 0:
+        fail(f"robot-vp exited with {vp_code}, expected 0", *outputs)
+    # The marker is in the trace at the CPU's time (timestamps in microseconds).
+    with open(trace) as f:
+        events = json.load(f)
+    events = events["traceEvents"] if isinstance(events, dict) else events
+    marks = [e for e in events if e.get("ph") == "i" and e.get("name") == "gdb was here"]
+    if len(marks) != 1 or round(float(marks[0]["ts"]) * 10**6) != cpu_ps:
+        fail(f"trace marker {marks} is not one instant at {cpu_ps} ps", *outputs)
+    print(f"PASS: devices on port {vp.port}; mtime {first_mtime} at the first stop, RX head 'a' kept, "
+          f"STAT {stat:#x}, marker at {cpu_ps} ps")
+
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--mode", choices=("session", "disconnect"), required=True)
+    parser.add_argument("--mode", choices=("session", "disconnect", "devices"), required=True)
     for name in ("robot-vp", "gdb", "scenario", "elf", "source", "workdir"):
         parser.add_argument("--" + name, required=True)
     args = parser.parse_args()
@@ -269,7 +391,7 @@ def main():
         if not os.path.exists(path):
             fail(f"{label} {path} does not exist")
     os.makedirs(args.workdir, exist_ok=True)
-    session(args) if args.mode == "session" else disconnect(args)
+    {"session": session, "disconnect": disconnect, "devices": devices}[args.mode](args)
 
 
 if __name__ == "__main__":

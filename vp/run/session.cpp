@@ -11,6 +11,7 @@
 #include "core/log.h"
 #include "vp/cli/trace_attach.h"
 #include "vp/host_bridge/xbee_firmware_link.h"
+#include "vp/run/gdb_monitor.h"
 #include "vp/run/source_line.h"
 #include "vp/slam/slam_link.h"
 
@@ -147,6 +148,7 @@ LinkContext Session::context() const { return LinkContext{*soc_, settings_, scen
 
 void Session::attach_debugger(int port) {
     gdb_ = std::make_unique<GdbServer>(port, soc_->cpu);
+    add_monitor_commands(*gdb_, *soc_, tracer_.get());
     gdb_->wait_for_client();
     soc_->cpu.attach_debugger(gdb_.get());
 }
