@@ -9,11 +9,11 @@ set(CMAKE_ASM_COMPILER riscv64-unknown-elf-gcc)
 set(CMAKE_OBJDUMP riscv64-unknown-elf-objdump CACHE FILEPATH "")
 set(CMAKE_SIZE riscv64-unknown-elf-size CACHE FILEPATH "")
 
-set(RVP_RV32_ARCH_FLAGS "-march=rv32imfc -mabi=ilp32f")
+include(${CMAKE_CURRENT_LIST_DIR}/firmware_flags.cmake)  # RVP_RV32_ARCH_FLAGS, RVP_RV32_LINK_FLAGS
 # picolibc.specs exactly once, in the C flags (the link line reuses them).
 set(CMAKE_C_FLAGS_INIT "${RVP_RV32_ARCH_FLAGS} --specs=picolibc.specs")
 set(CMAKE_ASM_FLAGS_INIT "${RVP_RV32_ARCH_FLAGS}")
-set(CMAKE_EXE_LINKER_FLAGS_INIT "-nostartfiles -Wl,--no-warn-rwx-segments -Wl,--gc-sections")
+set(CMAKE_EXE_LINKER_FLAGS_INIT "${RVP_RV32_LINK_FLAGS}")
 
 # No crt0 or linker script of ours exists at try-compile time: test the compiler with a library.
 set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)

@@ -43,8 +43,11 @@ add_library(rvp_session STATIC run/session.cpp run/source_line.cpp run/gdb_monit
 target_link_libraries(rvp_session PUBLIC rvp_firmware_link rvp_slam_link rvp_xbee_firmware_link rvp_run_report rvp_gdb
                       rvp_core)
 
-add_executable(robot-vp cli/main.cpp cli/commands.cpp cli/ddr2_trace.cpp)
+add_executable(robot-vp cli/main.cpp cli/commands.cpp cli/ddr2_trace.cpp cli/new_firmware.cpp)
 target_link_libraries(robot-vp PRIVATE rvp_session rvp_platform rvp_scenario rvp_replay rvp_slam_link rvp_calibrate
                       rvp_html_report
                       CLI11::CLI11 fmt::fmt rvp_core)
 target_compile_definitions(robot-vp PRIVATE RVP_DEFAULT_FIRMWARE_DIR="${RVP_FIRMWARE_DIR}")
+# new-firmware: where skeletons find the firmware SDK (firmware/CMakeLists.txt stages it) and the tree.
+set_property(SOURCE cli/new_firmware.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             RVP_DEFAULT_SDK_PREFIX="${CMAKE_BINARY_DIR}" RVP_DEFAULT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -18,9 +18,8 @@ set(CMAKE_BUILD_TYPE "" CACHE STRING "" FORCE)  # optimisation is chosen below, 
 set(firmware_root ${CMAKE_CURRENT_SOURCE_DIR}/..)
 set(linker_script ${firmware_root}/common/rvp_firmware.ld)
 
-# -ffp-contract=off: GCC fuses multiply-adds by default on RV32F; the float code (odometry, matcher,
-# triangulation, EKF front-end) is tested against host builds that round every product and sum.
-add_compile_options(-O2 -g -Wall -Wextra -ffunction-sections -fdata-sections -ffp-contract=off)
+include(${firmware_root}/firmware_flags.cmake)
+add_compile_options(${RVP_FIRMWARE_C_OPTIONS})
 if(RVP_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -30,26 +29,10 @@ include_directories(${RVP_GENERATED_DIR} ${firmware_root}/common ${firmware_root
 # Runtime and drivers as object libraries: their objects always reach the link, so symbols that
 # only picolibc references (stdout, _exit) resolve whatever the archive order; --gc-sections drops
 # what a program does not use.
-add_library(rvp_runtime OBJECT
-  ${firmware_root}/common/crt0.S
-  ${firmware_root}/common/trap_entry.S
-  ${firmware_root}/common/trap.c
-  ${firmware_root}/common/console.c)
-add_library(rvp_drivers OBJECT
-  ${firmware_root}/drivers/uart.c
-  ${firmware_root}/drivers/timer.c
-  ${firmware_root}/drivers/plic.c
-  ${firmware_root}/drivers/simctl.c
-  ${firmware_root}/drivers/sccb.c
-  ${firmware_root}/drivers/ov7720.c
-  ${firmware_root}/drivers/cam_rx.c
-  ${firmware_root}/drivers/harris.c
-  ${firmware_root}/drivers/encoders.c
-  ${firmware_root}/drivers/odometry.c
-  ${firmware_root}/drivers/i2c.c
-  ${firmware_root}/drivers/ch7301c.c
-  ${firmware_root}/drivers/dvi_out.c
-  ${firmware_root}/drivers/framebuffer.c)
+list(TRANSFORM RVP_FIRMWARE_RUNTIME_SOURCES PREPEND ${firmware_root}/ OUTPUT_VARIABLE runtime_sources)
+list(TRANSFORM RVP_FIRMWARE_DRIVER_SOURCES PREPEND ${firmware_root}/ OUTPUT_VARIABLE driver_sources)
+add_library(rvp_runtime OBJECT ${runtime_sources})
+add_library(rvp_drivers OBJECT ${driver_sources})
 
 # rvp_add_program(name [OPT flag] [SOURCES ...]): firmware/<name>/main.c (+ SOURCES) -> <name>.elf
 function(rvp_add_program name)
@@ -124,8 +107,26 @@ target_include_directories(slam PRIVATE ${firmware_root}/slam)
 rvp_add_program(dvi_demo SOURCES ${firmware_root}/dvi_demo/test_picture.c)
 target_include_directories(dvi_demo PRIVATE ${firmware_root}/dvi_demo)
 
+# Every other firmware/<name>/main.c is a program too (robot-vp new-firmware makes them): built by its
+# own firmware/<name>/CMakeLists.txt when it has one (it calls rvp_add_program), else from main.c.
+file(GLOB program_mains CONFIGURE_DEPENDS ${firmware_root}/*/main.c)
+foreach(main IN LISTS program_mains)
+  get_filename_component(program_dir ${main} DIRECTORY)
+  get_filename_component(program ${program_dir} NAME)
+  if(TARGET ${program})
+    continue()
+  elseif(EXISTS ${program_dir}/CMakeLists.txt)
+    add_subdirectory(${program_dir} ${CMAKE_CURRENT_BINARY_DIR}/programs/${program})
+  else()
+    rvp_add_program(${program})
+  endif()
+endforeach()
+
+# The host side finds the programs by the same glob (byproducts, layout tests); both must agree.
 get_property(programs GLOBAL PROPERTY RVP_PROGRAMS)
+list(SORT programs)
 if(DEFINED RVP_EXPECTED_PROGRAMS AND NOT programs STREQUAL RVP_EXPECTED_PROGRAMS)
-  message(FATAL_ERROR "firmware/CMakeLists.txt lists programs '${RVP_EXPECTED_PROGRAMS}' but "
-                      "firmware/cross/CMakeLists.txt builds '${programs}': make the two lists equal")
+  message(FATAL_ERROR "firmware/CMakeLists.txt expects programs '${RVP_EXPECTED_PROGRAMS}' but "
+                      "firmware/cross/CMakeLists.txt builds '${programs}': every firmware/<name>/main.c must "
+                      "give one rvp_add_program(<name>)")
 endif()

@@ -13,6 +13,7 @@
 #include "vp/calibrate/calibrate_command.h"
 #include "vp/cli/commands.h"
 #include "vp/cli/ddr2_trace.h"
+#include "vp/cli/new_firmware.h"
 
 namespace {
 
@@ -109,6 +110,9 @@ int sc_main(int argc, char* argv[]) {
     rvp::calibrate::CommandOptions calibrate;
     auto* calibrate_cmd = rvp::calibrate::add_calibrate_command(app, calibrate);
 
+    rvp::cli::NewFirmwareOptions new_firmware;
+    auto* new_firmware_cmd = rvp::cli::add_new_firmware_command(app, new_firmware);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -129,6 +133,7 @@ int sc_main(int argc, char* argv[]) {
         if (*list_cmd) return list_metrics ? rvp::cli::list_metrics() : rvp::cli::list(list_model);
         if (*ddr2_trace_cmd) return rvp::cli::ddr2_trace(ddr2_trace);
         if (*calibrate_cmd) return rvp::calibrate::run_calibrate_command(calibrate);
+        if (*new_firmware_cmd) return rvp::cli::new_firmware(new_firmware);
     } catch (const std::bad_alloc&) {
         std::fprintf(stderr, "robot-vp: error: out of memory\n");
         return rvp::cli::SimulationError;

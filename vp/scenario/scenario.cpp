@@ -208,18 +208,31 @@ Expectation parse_expectation(const std::string& file, const YAML::Node& node) {
     return e;
 }
 
+// A program name (no '/', no ".elf") is looked for, in this order, as NAME.elf and build/NAME.elf
+// next to the scenario (a user's own program, e.g. from robot-vp new-firmware --dir), then in
+// `firmware_dir` (the build's programs). A path is relative to the scenario's folder.
 std::string resolve_firmware(const std::string& value, const std::string& directory, const std::string& firmware_dir,
                              const Origin& origin) {
     const bool is_path =
         value.find('/') != std::string::npos || (value.size() > 4 && value.compare(value.size() - 4, 4, ".elf") == 0);
-    fs::path p = is_path ? fs::path(directory) / value : fs::path(firmware_dir) / (value + ".elf");
-    if (is_path && fs::path(value).is_absolute()) p = value;
-    std::error_code ec;  // set for names stat() refuses (too long, a symlink loop): check_input_file words them
-    if (!fs::exists(p, ec) && !ec)
-        throw InputError(origin, "firmware '" + value + "' not found (looked for " + p.string() + ")" +
-                                     (is_path ? "" : "; is the firmware built?"));
-    check_input_file(p.lexically_normal().string(), input_limit::kElf, "firmware", origin);
-    return p.lexically_normal().string();
+    std::vector<fs::path> candidates;
+    if (is_path)
+        candidates.push_back(fs::path(value).is_absolute() ? fs::path(value) : fs::path(directory) / value);
+    else
+        candidates = {fs::path(directory) / (value + ".elf"), fs::path(directory) / "build" / (value + ".elf"),
+                      fs::path(firmware_dir) / (value + ".elf")};
+    std::string looked;
+    for (const fs::path& p : candidates) {
+        std::error_code ec;  // set for names stat() refuses (too long, a symlink loop): check_input_file words them
+        if (!fs::exists(p, ec) && !ec) {
+            looked += (looked.empty() ? "" : ", ") + p.lexically_normal().string();
+            continue;
+        }
+        check_input_file(p.lexically_normal().string(), input_limit::kElf, "firmware", origin);
+        return p.lexically_normal().string();
+    }
+    throw InputError(origin, "firmware '" + value + "' not found (looked for " + looked + ")" +
+                                 (is_path ? "" : "; is the firmware built?"));
 }
 
 void apply_override(Scenario& s, config::Settings& settings, const std::string& item, const std::string& firmware_dir) {
