@@ -32,7 +32,8 @@ int list(const std::string& model);
 // The metric catalogue: every metric a run's report holds, with its unit.
 int list_metrics();
 
-// Where program names in `firmware:` are looked up: $ROBOT_VP_FIRMWARE_DIR, else the build tree's.
+// Where program names in `firmware:` are looked up after the scenario's folder (NAME.elf, build/NAME.elf):
+// $ROBOT_VP_FIRMWARE_DIR, else the build tree's.
 std::string firmware_dir();
 
 }  // namespace rvp::cli

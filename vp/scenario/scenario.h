@@ -67,8 +67,9 @@ Expectation implicit_exit_code_expectation();
 const std::vector<std::string>& scenario_keys();
 
 // Parses the file, applies it to `settings`, then applies `overrides` ("key=value", as --set gives
-// them; a key is "model.key" or one of seed, time_limit, firmware). `firmware_dir` is where
-// program names (no '/' and no ".elf") are found; with an empty `firmware_dir` the firmware is not
+// them; a key is "model.key" or one of seed, time_limit, firmware). A program name (no '/'
+// and no ".elf") is found as NAME.elf, then build/NAME.elf, next to the scenario, then in
+// `firmware_dir`; with an empty `firmware_dir` the firmware is not
 // resolved (replay needs none). `firmware` is optional here: `run` needs it, `replay` does not.
 Scenario load_scenario(const std::string& path, config::Settings& settings, const std::vector<std::string>& overrides,
                        const std::string& firmware_dir);
