@@ -143,3 +143,34 @@ TEST(Clint, DebugReadsOfMtimeGiveTheRealValue) {
     EXPECT_EQ(words[0], 1010u);
     EXPECT_EQ(words[1], 0u);
 }
+
+// A debugger's read of mtime happens at the initiator's local time when the payload says so
+// (models/common/debug_access_time.h): a CPU 1.5 us ahead of the kernel sees the count a bus read
+// 1.5 us later gives. Without the extension: the kernel's time.
+TEST(Clint, DebugReadsOfMtimeHappenAtTheInitiatorsLocalTime) {
+    const config::Registry reg = registry();
+    config::Settings settings(reg);  // 10 MHz
+    Clint clint("clint", settings.section("clint"));
+    test::BusProbe probe;
+    probe.socket.bind(clint.socket);
+    sc_core::sc_start(sc_time(2, SC_US));
+    auto debug_read = [&](DebugAccessTime* at) {
+        std::uint32_t value = 0;
+        tlm::tlm_generic_payload t;
+        t.set_command(tlm::TLM_READ_COMMAND);
+        t.set_address(Clint::MTIME_LO);
+        t.set_data_ptr(reinterpret_cast<unsigned char*>(&value));
+        t.set_data_length(4);
+        t.set_streaming_width(4);
+        if (at) t.set_extension(at);
+        EXPECT_EQ(probe.socket->transport_dbg(t), 4u);
+        if (at) t.clear_extension(at);
+        return value;
+    };
+    EXPECT_EQ(debug_read(nullptr), 20u);
+    DebugAccessTime ahead(sc_time(1500, SC_NS));
+    EXPECT_EQ(debug_read(&ahead), 35u);
+    EXPECT_EQ(debug_read(nullptr), 20u);  // the offset applied to that access only
+    sc_core::sc_start(sc_time(1500, SC_NS));
+    EXPECT_EQ(probe.read32(Clint::MTIME_LO), 35u);
+}
