@@ -43,8 +43,22 @@ add_library(rvp_session STATIC run/session.cpp run/source_line.cpp cli/trace_att
 target_link_libraries(rvp_session PUBLIC rvp_firmware_link rvp_slam_link rvp_xbee_firmware_link rvp_run_report rvp_gdb
                       rvp_core)
 
-add_executable(robot-vp cli/main.cpp cli/commands.cpp cli/ddr2_trace.cpp)
+# The commit robot-vp is built from (`robot-vp --version`): version.cpp is rewritten at every build
+# only when the commit or the tree's state changes (cmake/version_stamp.cmake), so a commit recompiles
+# that one file and relinks; configure time would miss commits made after it.
+set(RVP_VERSION_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/build_version.cpp)
+add_custom_target(rvp_version_stamp
+                  BYPRODUCTS ${RVP_VERSION_CPP}
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${RVP_VERSION_CPP}
+                          -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/version_stamp.cmake
+                  VERBATIM)
+add_library(rvp_version STATIC cli/version.cpp ${RVP_VERSION_CPP})
+target_include_directories(rvp_version PUBLIC ${CMAKE_SOURCE_DIR})
+add_dependencies(rvp_version rvp_version_stamp)
+
+add_executable(robot-vp cli/main.cpp cli/commands.cpp cli/ddr2_trace.cpp cli/exit_codes.cpp cli/run_folder.cpp
+                        cli/test_runner.cpp cli/report_diff.cpp)
 target_link_libraries(robot-vp PRIVATE rvp_session rvp_platform rvp_scenario rvp_replay rvp_slam_link rvp_calibrate
-                      rvp_html_report
+                      rvp_html_report rvp_version rvp_sha256 yaml-cpp
                       CLI11::CLI11 fmt::fmt rvp_core)
 target_compile_definitions(robot-vp PRIVATE RVP_DEFAULT_FIRMWARE_DIR="${RVP_FIRMWARE_DIR}")

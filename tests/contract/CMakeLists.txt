@@ -197,3 +197,13 @@ rvp_contract_test(check_metric_section 2 "metric_section.yaml:7:5: metric 'cpu' 
 # The catalogue: a model's metric with its unit, a list, a mapping keyed by the run, a link's section.
 rvp_contract_test(list_metrics 0 "\ncpu.wfi_time_s  \\[s\\]\n.*\nplic.requests.\\*\n.*\nharris.run_records.N\n.*\nslam.\\*\n"
                   COMMAND ${VP} list --metrics)
+
+# --- CI: `robot-vp test` (exit codes, JUnit read by a real XML parser, TAP 13, -j 2), the --set runs'
+# own output folders and the command line in report.json, `robot-vp diff`, --version and every
+# subcommand's exit-code list (ci_commands.py says what each case checks). ---
+foreach(case runner tap parallel set_folders diff version)
+  add_test(NAME contract.ci.${case}
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/ci_commands.py $<TARGET_FILE:robot-vp>
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ci ${case})
+  set_tests_properties(contract.ci.${case} PROPERTIES TIMEOUT 300)
+endforeach()

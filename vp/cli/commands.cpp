@@ -17,6 +17,7 @@
 #include "core/log.h"
 #include "core/output_file.h"
 #include "rtl/stereo/ref/stereo_keys.h"
+#include "vp/cli/run_folder.h"
 #include "vp/platform/soc.h"
 #include "vp/report/run_report.h"
 #include "vp/run/session.h"
@@ -188,7 +189,9 @@ int run(const RunOptions& options) {
         show_config(scenario, settings);
         return Pass;
     }
-    session_options.out_dir = options.out_dir.empty() ? fs::path("out") / scenario.name : fs::path(options.out_dir);
+    session_options.out_dir =
+        options.out_dir.empty() ? default_run_folder(scenario, settings, !options.sets.empty() || !options.seed.empty())
+                                : fs::path(options.out_dir);
     // Before the run, so a folder that cannot take the report costs no simulation.
     if (const std::string problem = output_directory_problem(session_options.out_dir.string()); !problem.empty()) {
         print_error((options.out_dir.empty() ? "output folder " : "--out ") + session_options.out_dir.string() +
@@ -255,7 +258,10 @@ int run(const RunOptions& options) {
                      : verdict == report::Verdict::Fail                                           ? ExpectationFailed
                                                                                                   : Pass;
     try {
-        report::write_run_report(session->out_dir(), report::run_report(scenario, settings, record, code));
+        nlohmann::ordered_json report = report::run_report(scenario, settings, record, code);
+        std::error_code no_cwd;
+        report["command_line"] = {{"argv", options.command_line}, {"cwd", fs::current_path(no_cwd).string()}};
+        report::write_run_report(session->out_dir(), report);
     } catch (const OutputError& e) {
         print_error(e.what());
         return SimulationError;

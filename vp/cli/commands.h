@@ -23,6 +23,8 @@ struct RunOptions {
     std::string trace_level = "frame";  // frame | transaction | command
     std::string wave;                   // "harris[:from..to]"; empty: no waveform
     bool tlm_check = false;             // TLM-2.0 protocol checkers on every binding (also RVP_TLM_CHECK=1)
+    // argv as given, kept in report.json ("command_line")
+    std::vector<std::string> command_line;
 };
 
 int run(const RunOptions& options);

@@ -13,6 +13,10 @@
 #include "vp/calibrate/calibrate_command.h"
 #include "vp/cli/commands.h"
 #include "vp/cli/ddr2_trace.h"
+#include "vp/cli/exit_codes.h"
+#include "vp/cli/report_diff.h"
+#include "vp/cli/test_runner.h"
+#include "vp/cli/version.h"
 
 namespace {
 
@@ -42,8 +46,10 @@ int sc_main(int argc, char* argv[]) {
     CLI::App app{"robot-vp: a SystemC/TLM-2.0 virtual prototype of the stereo-vision SLAM robot SoC"};
     app.footer(exit_codes);
     app.require_subcommand(1);
+    app.set_version_flag("--version", rvp::cli::version_text(), "Print the version and the commit built from");
 
     rvp::cli::RunOptions run;
+    run.command_line.assign(argv, argv + argc);
     auto* run_cmd = app.add_subcommand("run", "Run a scenario file and write DIR/report.json");
     run_cmd->add_option("file", run.file, "Scenario file (YAML)")->required();
     run_cmd->add_option("--set", run.sets, "Override a key: MODEL.KEY=VALUE (or seed=, time_limit=, firmware=)")
@@ -109,8 +115,16 @@ int sc_main(int argc, char* argv[]) {
     rvp::calibrate::CommandOptions calibrate;
     auto* calibrate_cmd = rvp::calibrate::add_calibrate_command(app, calibrate);
 
+    rvp::cli::TestOptions test;
+    auto* test_cmd = rvp::cli::add_test_command(app, test);
+    rvp::cli::DiffOptions diff;
+    auto* diff_cmd = rvp::cli::add_diff_command(app, diff);
+    rvp::cli::describe_exit_codes(app);
+
     try {
         app.parse(argc, argv);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
@@ -129,6 +143,8 @@ int sc_main(int argc, char* argv[]) {
         if (*list_cmd) return list_metrics ? rvp::cli::list_metrics() : rvp::cli::list(list_model);
         if (*ddr2_trace_cmd) return rvp::cli::ddr2_trace(ddr2_trace);
         if (*calibrate_cmd) return rvp::calibrate::run_calibrate_command(calibrate);
+        if (*test_cmd) return rvp::cli::run_tests(test);
+        if (*diff_cmd) return rvp::cli::diff_reports(diff);
     } catch (const std::bad_alloc&) {
         std::fprintf(stderr, "robot-vp: error: out of memory\n");
         return rvp::cli::SimulationError;
