@@ -31,7 +31,7 @@ def fail(message, output=""):
 
 
 def run(args, cwd, expect_code):
-    proc = subprocess.run([ROBOT_VP] + args, cwd=cwd, capture_output=True, text=True, timeout=300)
+    proc = subprocess.run([ROBOT_VP] + args, cwd=cwd, capture_output=True, text=True, errors="replace", timeout=300)
     if proc.returncode != expect_code:
         fail(f"robot-vp {' '.join(args)}: exit {proc.returncode}, expected {expect_code}",
              proc.stdout + proc.stderr)
@@ -109,6 +109,20 @@ def case_runner(work):
         fail("hello_time_limit has no error naming the time limit")
     if cases["hello_time_limit"].get("classname") != "more":
         fail(f"classname {cases['hello_time_limit'].get('classname')}, expected the folder 'more'")
+
+    # A file name that is not UTF-8, and a scenario that is not YAML: run (exit 2, an error), not
+    # skipped; the JUnit file stays well-formed XML (the bytes XML cannot carry become U+FFFD).
+    odd = os.path.join(work, "odd")
+    os.makedirs(odd)
+    with open(os.path.join(os.fsencode(odd), b"bad\xff\x01name.yaml"), "w") as f:
+        f.write("name: [unclosed\n")
+    odd_junit = os.path.join(work, "odd.xml")
+    proc = run(["test", odd, "--junit", odd_junit], work, 1)
+    case = ET.parse(odd_junit).getroot().find("testsuite/testcase")
+    if case is None or "\ufffd" not in case.get("name") or case.find("error") is None:
+        fail("the non-UTF-8 scenario is not an error testcase with U+FFFD in its name", proc.stdout)
+    if "exit 2: bad input" not in case.find("error").get("message") or "malformed YAML" not in case.find("error").text:
+        fail("the error does not carry the run's message", proc.stdout)
 
     # Only the passing one (a file named directly): exit 0.
     run(["test", os.path.join(tests, "a_pass.yaml")], work, 0)
@@ -222,10 +236,11 @@ def case_set_folders(work):
     args = ["run", HELLO, "--quiet", "--set", "cpu.clock=25MHz", "--out", named]
     run(args, work, 0)
     r = report(os.path.join(named, "report.json"))
-    if r.get("command_line", {}).get("argv") != [ROBOT_VP] + args:
-        fail(f"report.json command_line {r.get('command_line')}, expected {[ROBOT_VP] + args}")
-    if r["command_line"].get("cwd") != os.path.realpath(work):
-        fail(f"command_line.cwd {r['command_line'].get('cwd')}")
+    command_line = r["host"].get("command_line", {})
+    if command_line.get("argv") != [ROBOT_VP] + args:
+        fail(f"report.json host.command_line {command_line}, expected argv {[ROBOT_VP] + args}")
+    if command_line.get("cwd") != os.path.realpath(work):
+        fail(f"host.command_line.cwd {command_line.get('cwd')}")
     if r["config"]["cpu"]["clock"] != "25MHz":
         fail(f"the named run's cpu.clock is {r['config']['cpu']['clock']}, not its --set 25MHz")
     # test passes --set through: the run lands in the same variant folder as `run --set` would.

@@ -259,8 +259,9 @@ int run(const RunOptions& options) {
                                                                                                   : Pass;
     try {
         nlohmann::ordered_json report = report::run_report(scenario, settings, record, code);
+        // In the host section: it differs between runs of the same scenario and seed, as wall time does.
         std::error_code no_cwd;
-        report["command_line"] = {{"argv", options.command_line}, {"cwd", fs::current_path(no_cwd).string()}};
+        report["host"]["command_line"] = {{"argv", options.command_line}, {"cwd", fs::current_path(no_cwd).string()}};
         report::write_run_report(session->out_dir(), report);
     } catch (const OutputError& e) {
         print_error(e.what());

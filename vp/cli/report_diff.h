@@ -1,7 +1,7 @@
 // `robot-vp diff A B`: what differs between two runs' report.json (of `run` or `replay`): the
 // configuration keys (and seed, firmware, time limit), the verdict, and the metrics, each with its
-// relative change, grouped by model. Host figures (wall time, speed) and the command line are left
-// out: they differ between any two runs.
+// relative change, grouped by model. The host section (wall time, speed, the command line) is left
+// out: it differs between any two runs.
 #pragma once
 
 #include <string>
