@@ -243,6 +243,18 @@ def case_set_folders(work):
         fail(f"host.command_line.cwd {command_line.get('cwd')}")
     if r["config"]["cpu"]["clock"] != "25MHz":
         fail(f"the named run's cpu.clock is {r['config']['cpu']['clock']}, not its --set 25MHz")
+    # replay too: with --set a folder of its own beside the replay as written.
+    replay = os.path.join(SOURCE, "scenarios", "door_replay.yaml")
+    run(["replay", replay, "--no-overlays"], work, 0)
+    run(["replay", replay, "--no-overlays", "--set", "matcher.a=0.5"], work, 0)
+    replays = sorted(d for d in os.listdir(os.path.join(work, "out")) if d.startswith("door_replay"))
+    if len(replays) != 2 or replays[0] != "door_replay" or not re.fullmatch(r"door_replay--[0-9a-f]{8}", replays[1]):
+        fail(f"replay folders {replays}, expected door_replay and door_replay--<hash>")
+    if report(os.path.join(work, "out", replays[1], "report.json"))["config"]["matcher"]["a"] == report(
+            os.path.join(work, "out", "door_replay", "report.json"))["config"]["matcher"]["a"]:
+        fail("the replay with --set has the configuration of the one without")
+    shutil.rmtree(os.path.join(work, "out", replays[0]))
+    shutil.rmtree(os.path.join(work, "out", replays[1]))
     # test passes --set through: the run lands in the same variant folder as `run --set` would.
     proc = run(["test", HELLO, "--set", "cpu.clock=25MHz"], work, 0)
     if len(os.listdir(os.path.join(work, "out"))) != 4:

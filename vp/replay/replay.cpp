@@ -299,7 +299,14 @@ Result run(const Options& options, const config::Registry& registry) {
     ekf::Ekf<double> filter(ekf_params);
     const stereo::Rig<double> rig = stereo::make_rig<double>(seq.calibration);
 
-    const std::string out = options.out_dir.empty() ? (fs::path("out") / seq.name).string() : options.out_dir;
+    // As `robot-vp run` (vp/cli/run_folder.h): a replay with --set writes out/<name>--<8 hex digits of
+    // the SHA-256 of its effective configuration>, so it never overwrites the replay as written.
+    std::string out = options.out_dir.empty() ? (fs::path("out") / seq.name).string() : options.out_dir;
+    if (options.out_dir.empty() && !options.sets.empty()) {
+        const std::string effective =
+            nlohmann::ordered_json{{"seed", seed}, {"config", settings_json(settings)}}.dump();
+        out += "--" + sha256_hex(effective.data(), effective.size()).substr(0, 8);
+    }
     std::string problem = output_directory_problem(out);
     if (problem.empty()) problem = output_directory_problem((fs::path(out) / "frames").string());
     if (!problem.empty()) throw InputError("--out " + out + ": cannot write the replay's output there: " + problem);

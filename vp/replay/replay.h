@@ -18,7 +18,7 @@ struct Options {
     std::string source;                    // scenario file or image directory
     std::vector<std::string> sets;         // MODEL.KEY=VALUE overrides
     std::vector<std::string> calibration;  // calibration files for a directory source
-    std::string out_dir;                   // default out/<name>
+    std::string out_dir;                   // default out/<name>, with --set out/<name>--<hash>
     bool overlays = true;                  // one PNG per frame
     bool csv = false;                      // also the per-frame tables as CSV files (write_csv_tables)
 };
