@@ -124,6 +124,15 @@ def case_runner(work):
     if "exit 2: bad input" not in case.find("error").get("message") or "malformed YAML" not in case.find("error").text:
         fail("the error does not carry the run's message", proc.stdout)
 
+    # --timeout: a long run (door_approach, about 40 s wall) is stopped with SIGTERM,
+    # writes its interrupted report and counts as an error.
+    door = os.path.join(SOURCE, "scenarios", "door_approach.yaml")
+    proc = run(["test", door, "--timeout", "3"], work, 1)
+    if not re.search(r"ERROR\s+door_approach .*\(timed out after [0-9.]+ s wall\)", proc.stdout):
+        fail("the run past --timeout is not an error line saying so", proc.stdout)
+    if report(os.path.join(work, "out", "door_approach", "report.json"))["verdict"] != "interrupted":
+        fail("the timed-out run left no interrupted report")
+
     # Only the passing one (a file named directly): exit 0.
     run(["test", os.path.join(tests, "a_pass.yaml")], work, 0)
     # Bad input to test itself: exit 2 before any run.
