@@ -367,12 +367,14 @@ def case_diff(work):
 
 def case_version(work):
     proc = run(["--version"], work, 0)
+    git = shutil.which("git")
+    in_git = git and os.path.exists(os.path.join(SOURCE, ".git"))
     m = re.fullmatch(r"robot-vp \d+\.\d+ \(commit ([0-9a-f]{12})(-dirty)?, \d{4}-\d{2}-\d{2}\)\n", proc.stdout)
-    if not m:
+    outside_git = not in_git and re.fullmatch(r"robot-vp \d+\.\d+ \(commit unknown\)\n", proc.stdout)
+    if not m and not outside_git:
         fail("--version", proc.stdout)
     # The commit is one of the tree's (the binary may be older than HEAD).
-    git = shutil.which("git")
-    if git and os.path.exists(os.path.join(SOURCE, ".git")):
+    if m and in_git:
         check = subprocess.run([git, "-C", SOURCE, "cat-file", "-e", m.group(1) + "^{commit}"], capture_output=True)
         if check.returncode != 0:
             fail(f"commit {m.group(1)} is not in {SOURCE}")
