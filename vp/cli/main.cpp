@@ -14,6 +14,10 @@
 #include "vp/cli/commands.h"
 #include "vp/cli/ddr2_trace.h"
 #include "vp/cli/new_firmware.h"
+#include "vp/cli/exit_codes.h"
+#include "vp/cli/report_diff.h"
+#include "vp/cli/test_runner.h"
+#include "vp/cli/version.h"
 
 namespace {
 
@@ -43,8 +47,10 @@ int sc_main(int argc, char* argv[]) {
     CLI::App app{"robot-vp: a SystemC/TLM-2.0 virtual prototype of the stereo-vision SLAM robot SoC"};
     app.footer(exit_codes);
     app.require_subcommand(1);
+    app.set_version_flag("--version", rvp::cli::version_text(), "Print the version and the commit built from");
 
     rvp::cli::RunOptions run;
+    run.command_line.assign(argv, argv + argc);
     auto* run_cmd = app.add_subcommand("run", "Run a scenario file and write DIR/report.json");
     run_cmd->add_option("file", run.file, "Scenario file (YAML)")->required();
     run_cmd->add_option("--set", run.sets, "Override a key: MODEL.KEY=VALUE (or seed=, time_limit=, firmware=)")
@@ -110,11 +116,18 @@ int sc_main(int argc, char* argv[]) {
     rvp::calibrate::CommandOptions calibrate;
     auto* calibrate_cmd = rvp::calibrate::add_calibrate_command(app, calibrate);
 
+    rvp::cli::TestOptions test;
+    auto* test_cmd = rvp::cli::add_test_command(app, test);
+    rvp::cli::DiffOptions diff;
+    auto* diff_cmd = rvp::cli::add_diff_command(app, diff);
     rvp::cli::NewFirmwareOptions new_firmware;
     auto* new_firmware_cmd = rvp::cli::add_new_firmware_command(app, new_firmware);
+    rvp::cli::describe_exit_codes(app);
 
     try {
         app.parse(argc, argv);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
@@ -133,6 +146,8 @@ int sc_main(int argc, char* argv[]) {
         if (*list_cmd) return list_metrics ? rvp::cli::list_metrics() : rvp::cli::list(list_model);
         if (*ddr2_trace_cmd) return rvp::cli::ddr2_trace(ddr2_trace);
         if (*calibrate_cmd) return rvp::calibrate::run_calibrate_command(calibrate);
+        if (*test_cmd) return rvp::cli::run_tests(test);
+        if (*diff_cmd) return rvp::cli::diff_reports(diff);
         if (*new_firmware_cmd) return rvp::cli::new_firmware(new_firmware);
     } catch (const std::bad_alloc&) {
         std::fprintf(stderr, "robot-vp: error: out of memory\n");

@@ -3,11 +3,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <system_error>
 #include <vector>
 
 #include "core/input_error.h"
+#include "core/output_file.h"
 #include "vp/cli/commands.h"
 
 #ifndef RVP_DEFAULT_SDK_PREFIX
@@ -150,12 +150,9 @@ void write_all(const std::vector<File>& files) {
                              " exists; not overwritten (choose another NAME or --dir)");
     }
     for (const File& f : files) {
-        std::error_code ec;
-        fs::create_directories(f.path.parent_path(), ec);
-        std::ofstream out(f.path, std::ios::binary);
-        out << f.text;
-        out.close();
-        if (!out) throw InputError("new-firmware: cannot write " + f.path.string());
+        if (const std::string problem = output_directory_problem(f.path.parent_path().string()); !problem.empty())
+            throw OutputError("new-firmware: " + problem);
+        write_output_file(f.path.string(), f.text, "skeleton file");
     }
 }
 
@@ -223,6 +220,9 @@ int new_firmware(const NewFirmwareOptions& options) {
     } catch (const InputError& e) {
         std::fprintf(stderr, "robot-vp: error: %s\n", e.what());
         return BadInput;
+    } catch (const OutputError& e) {
+        std::fprintf(stderr, "robot-vp: error: %s\n", e.what());
+        return SimulationError;
     }
 }
 
