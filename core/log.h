@@ -23,6 +23,14 @@ void write(Level level, const std::string& component, const std::string& message
 void set_console(bool on);
 bool console();
 
+// The run's progress line (robot-vp run on a terminal): one line on stderr, redrawn in place.
+// Console output and diagnostics erase it before they write and draw it again after, so a console
+// line never runs into it. set_progress_line draws `text` now; an empty text erases it for good.
+void set_progress_line(const std::string& text);
+// Around every write of console output or diagnostics to the terminal (no effect without a line).
+void before_terminal_output();
+void after_terminal_output();
+
 // Warnings written or counted so far, by component (for the report).
 const std::map<std::string, std::uint64_t>& warning_counts();
 

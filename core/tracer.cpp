@@ -1,5 +1,6 @@
 #include "core/tracer.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -294,6 +295,39 @@ Track Lanes::lane_for(const sc_core::sc_time& start, const sc_core::sc_time& end
     const std::string name = lanes_.empty() ? thread_ : thread_ + " " + std::to_string(lanes_.size() + 1);
     lanes_.emplace_back(tracer_->track(process_, name), end);
     return lanes_.back().first;
+}
+
+void LevelCounter::sample(const sc_core::sc_time& at, std::uint64_t level) {
+    if (!tracer_ || last_ == level) return;
+    last_ = level;
+    tracer_->counter(track_, name_, at).arg(arg_, level);
+}
+
+void WindowShare::add(const sc_core::sc_time& start, const sc_core::sc_time& end, bool in_state) {
+    if (!tracer_ || window_ == sc_core::SC_ZERO_TIME) return;
+    sc_core::sc_time t = start;
+    while (t < end) {
+        const sc_core::sc_time window_end = window_start_ + window_;
+        const sc_core::sc_time part_end = std::min(end, window_end);
+        if (in_state) in_state_ += part_end - t;
+        t = part_end;
+        if (t == window_end) {
+            emit(in_state_ / window_);
+            window_start_ = window_end;
+            in_state_ = sc_core::SC_ZERO_TIME;
+        }
+    }
+}
+
+void WindowShare::finish(const sc_core::sc_time& end) {
+    if (!tracer_ || end <= window_start_) return;
+    emit(in_state_ / (end - window_start_));
+}
+
+void WindowShare::emit(double share) {
+    if (last_ == share) return;
+    last_ = share;
+    tracer_->counter(track_, name_, window_start_).arg(arg_, share);
 }
 
 }  // namespace rvp::trace

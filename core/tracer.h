@@ -160,4 +160,43 @@ private:
     std::vector<std::pair<Track, sc_core::sc_time>> lanes_;  // row, end of its last span
 };
 
+// A fill level (bytes in a FIFO, requests in a queue) as a counter track "<name> <arg>" in the
+// process of `track`: a sample is written only when the level changes, so a steady level costs nothing.
+class LevelCounter {
+public:
+    LevelCounter() = default;
+    LevelCounter(Tracer& tracer, const Track& track, std::string name, std::string arg)
+        : tracer_(&tracer), track_(track), name_(std::move(name)), arg_(std::move(arg)) {}
+    explicit operator bool() const { return tracer_ != nullptr; }
+    void sample(const sc_core::sc_time& at, std::uint64_t level);
+
+private:
+    Tracer* tracer_ = nullptr;
+    Track track_;
+    std::string name_, arg_;
+    std::optional<std::uint64_t> last_;
+};
+
+// The share of each fixed window that something spent in a state (the CPU busy rather than in WFI),
+// as a counter track "<name> <arg>" (0 .. 1): fed with consecutive intervals from time 0 on, it
+// writes one sample at the start of each window whose share differs from the window before, and
+// the last, partial window at finish().
+class WindowShare {
+public:
+    WindowShare() = default;
+    WindowShare(Tracer& tracer, const Track& track, std::string name, std::string arg, const sc_core::sc_time& window)
+        : tracer_(&tracer), track_(track), name_(std::move(name)), arg_(std::move(arg)), window_(window) {}
+    // [start, end) follows the interval before; `in_state`: the whole interval counts.
+    void add(const sc_core::sc_time& start, const sc_core::sc_time& end, bool in_state);
+    void finish(const sc_core::sc_time& end);
+
+private:
+    void emit(double share);
+    Tracer* tracer_ = nullptr;
+    Track track_;
+    std::string name_, arg_;
+    sc_core::sc_time window_, window_start_, in_state_;
+    std::optional<double> last_;
+};
+
 }  // namespace rvp::trace

@@ -39,7 +39,7 @@ add_library(rvp_run_report STATIC report/run_report.cpp)
 target_link_libraries(rvp_run_report PUBLIC rvp_scenario rvp_model_common rvp_html_report PRIVATE fmt::fmt)
 
 # One run as an object (vp/run/session.h). attach_tracer (cli/trace_attach.cpp) is the session's.
-add_library(rvp_session STATIC run/session.cpp run/source_line.cpp cli/trace_attach.cpp)
+add_library(rvp_session STATIC run/session.cpp run/source_line.cpp run/run_estimate.cpp cli/trace_attach.cpp)
 target_link_libraries(rvp_session PUBLIC rvp_firmware_link rvp_slam_link rvp_xbee_firmware_link rvp_run_report rvp_gdb
                       rvp_core)
 

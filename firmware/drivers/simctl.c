@@ -19,6 +19,8 @@ void rvp_simctl_putchar(char c) { simctl_write(SIMCTL_PUTCHAR, (uint8_t)c); }
 
 void rvp_simctl_mark(uint32_t phase) { simctl_write(SIMCTL_MARK, phase); }
 
+void rvp_simctl_phase(const char* name) { simctl_write(SIMCTL_PHASE, (uint32_t)(uintptr_t)name); }
+
 uint64_t rvp_simctl_time_ns(void) {
     uint32_t low = simctl_read(SIMCTL_TIME_LO); /* latches the high word */
     uint32_t high = simctl_read(SIMCTL_TIME_HI);

@@ -129,6 +129,7 @@ static void on_latch(uint32_t source) {
         kf_encoder_left = (int32_t)s.left;
         kf_encoder_right = (int32_t)s.right;
         kf_state = KF_CAPTURING;
+        rvp_simctl_phase(SLAM_PHASE_CAPTURE);
     } else if (kf_state == KF_IDLE && keyframe_due()) {
         /* Capture from the next frame start on, one frame each. */
         for (unsigned i = 0; i < 2; ++i) {
@@ -318,10 +319,10 @@ static float corner_y(unsigned i, uint32_t c) {
     return y + (float)corner_offsets[i][c].dy / (float)RVP_HARRIS_SUBPIXEL_UNITS;
 }
 
-/* A keyframe stage ends: its time for the record, and the next stage's phase marker for the VP's
- * trace (simctl MARK; 0 ends the keyframe). */
-static uint64_t stage_done(uint32_t next_phase) {
-    rvp_simctl_mark(next_phase);
+/* A keyframe stage ends: its time for the record, and the next stage's name for the VP's trace
+ * (simctl PHASE; NULL ends the keyframe). */
+static uint64_t stage_done(const char* next_phase) {
+    rvp_simctl_phase(next_phase);
     return rvp_simctl_time_ns();
 }
 
@@ -372,7 +373,7 @@ static int process_keyframe(void) {
     struct slam_frame_record scratch;
     struct slam_frame_record* rec = k < SLAM_MAX_FRAMES ? &slam_report.frames[k] : &scratch;
     memset(rec, 0, sizeof *rec);
-    rec->t_captured_ns = stage_done(SLAM_PHASE_HARRIS);
+    rec->t_captured_ns = stage_done(SLAM_PHASE_HARRIS_LEFT);
     rec->left_frame = rvp_cam_rx_read(cameras[0].base, CAM_RX_FRAME_COUNT);
     rec->right_frame = rvp_cam_rx_read(cameras[1].base, CAM_RX_FRAME_COUNT);
     rec->u_r = kf_motion.u_r;
@@ -398,6 +399,7 @@ static int process_keyframe(void) {
     } else {
         uint32_t corner_count[2];
         for (unsigned i = 0; i < 2; ++i) {
+            if (i == 1) rvp_simctl_phase(SLAM_PHASE_HARRIS_RIGHT);
             const int32_t n = find_corners(i);
             if (n < 0) return -1;
             corner_count[i] = (uint32_t)n;
@@ -420,7 +422,7 @@ static int process_keyframe(void) {
         fail(SLAM_ERR_ENGINE, (int32_t)rvp_ekf_engine_error_addr(), "EKF update failed");
         return -1;
     }
-    rec->t_updated_ns = stage_done(0u);
+    rec->t_updated_ns = stage_done(NULL);
 
     rec->matched = ekf.stats.matched - before.matched;
     rec->added = ekf.stats.added - before.added;

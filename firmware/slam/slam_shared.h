@@ -97,15 +97,18 @@ struct slam_report {
     struct slam_landmark_record landmarks[SLAM_MAX_LANDMARKS];
 };
 
-/* Keyframe stages as the firmware marks them in simctl's MARK register (trace track
- * firmware/phases: "phase N" from one mark to the next; 0 ends the keyframe). */
-enum slam_phase {
-    SLAM_PHASE_HARRIS = 1, /* both frames captured: Harris left, then right */
-    SLAM_PHASE_MATCH = 2,
-    SLAM_PHASE_TRIANGULATE = 3,
-    SLAM_PHASE_PREDICT = 4,
-    SLAM_PHASE_UPDATE = 5
-};
+/* Keyframe stages as the firmware names them in simctl's PHASE register (trace track
+ * firmware/phases), in order: "capture" (from the captured left frame's start, in the latch
+ * handler), "harris left", "harris right", "match", "triangulate", "ekf predict", "ekf update";
+ * the update's end ends the keyframe. A keyframe whose capture dropped goes from "capture" to
+ * "ekf predict". */
+#define SLAM_PHASE_CAPTURE "capture"
+#define SLAM_PHASE_HARRIS_LEFT "harris left"
+#define SLAM_PHASE_HARRIS_RIGHT "harris right"
+#define SLAM_PHASE_MATCH "match"
+#define SLAM_PHASE_TRIANGULATE "triangulate"
+#define SLAM_PHASE_PREDICT "ekf predict"
+#define SLAM_PHASE_UPDATE "ekf update"
 
 enum slam_error {
     SLAM_ERR_PARAMS = -1, /* slam_params not filled or out of range */

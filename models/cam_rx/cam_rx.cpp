@@ -241,6 +241,7 @@ void CamRx::drop(const std::string& why) {
     // The dropped frame's buffer is reused by the next frame, unless that one has begun already.
     if (seq == records_.size() - 1) next_buffer_ = rec.buffer;
     log::warning(basename(), "camera frame " + std::to_string(rec.camera_frame) + " dropped: " + why);
+    if (trace_fifo_) trace_fifo_.sample(sc_core::sc_time_stamp(), 0);  // the frame's bytes are discarded
     if (tracer_)
         tracer_->span(trace_frames_, "dropped", rec.frame_start, sc_core::sc_time_stamp())
             .arg("frame", rec.camera_frame)
@@ -259,7 +260,8 @@ void CamRx::finish_frame(const sc_core::sc_time&) {
     registers.value(FRAME_BYTES) = static_cast<std::uint32_t>(rec.bytes);
     sticky_ |= STATUS_DONE;
     update_irq();
-    if (tracer_)  // VSYNC to the frame's last write in DDR2
+    if (trace_fifo_) trace_fifo_.sample(sc_core::sc_time_stamp(), 0);  // the frame's last byte is written
+    if (tracer_)                                                       // VSYNC to the frame's last write in DDR2
         tracer_->span(trace_frames_, "capture", rec.frame_start, rec.last_write_done)
             .arg("frame", rec.camera_frame)
             .arg("buffer", rec.buffer)
@@ -316,6 +318,7 @@ void CamRx::worker() {
         if (done > horizon_) sync_to(done);
         const std::uint64_t held = fifo_bytes_at(done);
         max_fifo_bytes_ = std::max(max_fifo_bytes_, held);
+        if (trace_fifo_) trace_fifo_.sample(done, held);
         if (held > memory.limits().queue_bytes && aborted_seq_ != frame) {
             sync_to(done);
             drop("the FIFO would hold " + std::to_string(held) + " bytes (depth " +
@@ -328,6 +331,9 @@ void CamRx::worker() {
 void CamRx::set_tracer(trace::Tracer* tracer) {
     tracer_ = tracer;
     if (tracer_) trace_frames_ = tracer_->track(basename(), "frames");
+    // Transaction level: the FIFO's fill as each write completes (what the drop decision looks at).
+    if (tracer_ && tracer_->at(trace::Level::Transaction))
+        trace_fifo_ = trace::LevelCounter(*tracer_, trace_frames_, "fifo", "bytes");
     // Command level only: at transaction level the DDR2 track of this initiator shows the same writes.
     memory.trace_bursts(tracer_, basename());
 }

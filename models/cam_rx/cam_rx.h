@@ -122,6 +122,7 @@ private:
 
     trace::Tracer* tracer_ = nullptr;
     trace::Track trace_frames_;
+    trace::LevelCounter trace_fifo_;  // transaction level
 };
 
 }  // namespace rvp

@@ -247,6 +247,14 @@ config::ModelSpec Cpu::config_spec() {
          "100ms",
          {},
          "TLM global quantum: how far the CPU may run ahead of SystemC time"},
+        {"trace_busy_window",
+         Kind::Time,
+         "1ms",
+         "1us",
+         "1s",
+         {},
+         "window of the timeline trace's `busy share` counter (--trace): the share of each window the CPU "
+         "executed rather than slept in WFI"},
         {"dmi", Kind::Boolean, "true", "", "", {}, "use direct memory interface pointers where a target grants them"},
         {"fetch", Kind::Choice, "instruction", "", "", kFetchModes.names(),
          "code outside zero-latency DMI memory: one bus read per instruction, or an aligned line per read "
@@ -294,6 +302,8 @@ Cpu::Cpu(sc_core::sc_module_name name, const config::Section& cfg, RunControl& r
     const auto period_ps = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(1e12 / hz)));
     period_ticks_ = period_ps * units_per_ps_;
     quantum_ticks_ = static_cast<std::uint64_t>(cfg.time_ps("quantum")) * units_per_ps_;
+    trace_busy_window_ =
+        sc_core::sc_time::from_value(static_cast<sc_dt::uint64>(cfg.time_ps("trace_busy_window")) * units_per_ps_);
     period_time_ = time_from_ticks(period_ticks_);
     for (unsigned i = 0; i < kPeriodMultiples; ++i) period_multiples_[i] = time_from_ticks(period_ticks_ * i);
     dmi_enabled_ = cfg.boolean("dmi");
@@ -351,8 +361,11 @@ void Cpu::set_tracer(trace::Tracer* tracer) {
     if (!tracer_) return;
     trace_track_ = tracer_->track(basename(), "busy / wfi");
     trace_since_ = sc_core::sc_time_stamp();
+    trace_busy_share_ = trace::WindowShare(*tracer_, trace_track_, "busy", "share", trace_busy_window_);
     tracer_->at_finish([this](const sc_core::sc_time& end) {
         tracer_->span(trace_track_, trace_in_wfi_ ? "wfi" : "busy", trace_since_, end);
+        trace_busy_share_.add(trace_since_, end, !trace_in_wfi_);
+        trace_busy_share_.finish(end);
     });
 }
 
@@ -403,6 +416,7 @@ void Cpu::wait_for_interrupt() {
     const std::uint64_t start = now_ticks();
     if (tracer_) {
         tracer_->span(trace_track_, "busy", trace_since_, time_from_ticks(start));
+        trace_busy_share_.add(trace_since_, time_from_ticks(start), true);
         trace_since_ = time_from_ticks(start);
         trace_in_wfi_ = true;
     }
@@ -423,6 +437,7 @@ void Cpu::wait_for_interrupt() {
     in_wfi_ = false;
     if (tracer_ && !run_.stopped()) {
         tracer_->span(trace_track_, "wfi", trace_since_, time_from_ticks(now_ticks()));
+        trace_busy_share_.add(trace_since_, time_from_ticks(now_ticks()), false);
         trace_since_ = time_from_ticks(now_ticks());
         trace_in_wfi_ = false;
     }
@@ -603,8 +618,10 @@ void Cpu::unhandled_trap(std::uint32_t mcause, std::uint32_t mtval) {
     }
     trap_report_ = out.str();
     if (log::console()) {  // --quiet: the report keeps it (run.trap.report)
+        log::before_terminal_output();
         std::fputs(trap_report_.c_str(), stderr);
         std::fflush(stderr);
+        log::after_terminal_output();
     }
 
     char summary[200];

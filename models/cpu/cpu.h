@@ -278,6 +278,8 @@ private:
     trace::Track trace_track_;
     sc_core::sc_time trace_since_;  // start of the open busy or WFI span
     bool trace_in_wfi_ = false;
+    sc_core::sc_time trace_busy_window_;   // cpu.trace_busy_window
+    trace::WindowShare trace_busy_share_;  // busy share per window, on the same process
 };
 
 }  // namespace rvp

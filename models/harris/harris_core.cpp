@@ -324,6 +324,7 @@ void HarrisCore::read_dma() {
         const std::size_t pos = read_issued_;
         const unsigned n = dma.burst_at(pos, input_.size());
         read_issued_ += n;
+        if (trace_read_ahead_) trace_read_ahead_.sample(sc_core::sc_time_stamp(), read_issued_ - input_consumed_);
         BurstWait burst{pos + n, {}};
         max_reads_in_flight_ = std::max(max_reads_in_flight_, ++reads_in_flight_);
         const bool ok = transfer(tlm::TLM_READ_COMMAND, input_source_, input_source_.value + pos, input_.data() + pos,
@@ -348,6 +349,7 @@ sc_core::sc_time HarrisCore::write_out(std::vector<std::uint8_t>& bytes, std::si
     while (dma.whole_burst_at(written, bytes.size()) || (flush && written < bytes.size())) {
         const unsigned n = dma.burst_at(written, bytes.size());
         if (!transfer(tlm::TLM_WRITE_COMMAND, base, base.value + written, bytes.data() + written, n, nullptr)) break;
+        if (trace_write_queue_) trace_write_queue_.sample(sc_core::sc_time_stamp(), dma.writes_in_flight());
         ++bursts_written_;
         written += n;
     }
@@ -423,10 +425,13 @@ void HarrisCore::run_pass(harris::Pass pass, const DmaPort::Source& input, sc_co
             };
             backend_->wave_window(ps(sc_core::sc_time_stamp() + period), ps(period), from, to);
         }
+        const sc_core::sc_time first_edge = sc_core::sc_time_stamp() + period;
         const harris::BatchResult batch = backend_->run(kBatchCycles, available, out);
+        if (wave_) count_wave_edges(first_edge, period, batch.cycles);
         busy_cycles += batch.cycles;
         if (batch.cycles) wait(period * static_cast<double>(batch.cycles));
         input_consumed_ = available * word_bytes;
+        if (trace_read_ahead_) trace_read_ahead_.sample(sc_core::sc_time_stamp(), read_issued_ - input_consumed_);
         while (!burst_waits_.empty() && burst_waits_.front().end_byte <= input_consumed_) burst_waits_.pop_front();
         input_consumed_event_.notify();
         charge_write_block(issue_writes(false));
@@ -524,6 +529,23 @@ void HarrisCore::trace_stall(const sc_core::sc_time& start, const sc_core::sc_ti
     tracer_->span(trace_stalls_track_, kNames[largest].c_str(), start, end);
 }
 
+void HarrisCore::count_wave_edges(const sc_core::sc_time& first_edge, const sc_core::sc_time& period,
+                                  std::uint64_t cycles) {
+    if (cycles == 0) return;
+    if (wave_->by_run) {
+        if (runs_.size() >= wave_->first && runs_.size() <= wave_->last) wave_edges_ += cycles;
+        return;
+    }
+    // The edges first_edge + i * period, i < cycles, that lie in [first, last] ps.
+    const std::uint64_t ps = sc_core::sc_time(1, sc_core::SC_PS).value();
+    const std::uint64_t start = first_edge.value() / ps, step = period.value() / ps;
+    const std::uint64_t end = start + (cycles - 1) * step;
+    if (end < wave_->first || start > wave_->last || step == 0) return;
+    const std::uint64_t lo = wave_->first > start ? (wave_->first - start + step - 1) / step : 0;
+    const std::uint64_t hi = std::min(cycles - 1, (wave_->last - start) / step);
+    if (hi >= lo) wave_edges_ += hi - lo + 1;
+}
+
 void HarrisCore::record_wave(const std::string& fst_path, const WaveWindow& window) {
     if (backend_kind_ != harris::Backend::Rtl)
         throw InputError(backend_origin_, "--wave harris records the Verilated core's signals, but harris.model is '" +
@@ -540,6 +562,13 @@ void HarrisCore::set_tracer(trace::Tracer* tracer) {
     trace_runs_ = tracer_->track(basename(), "runs");
     trace_acks_ = tracer_->track(basename(), "interrupt to firmware");
     if (trace_stalls_) trace_stalls_track_ = tracer_->track(basename(), "ddr2 stalls");
+    if (!trace_stalls_) return;
+    // The DMA's buffers over time (a counter sample where they change). The read-ahead changes with
+    // every burst (150 k samples in a frame with a one-burst read-ahead): command level only.
+    if (dma.limits().write_queue != DmaPort::kUnlimitedWrites)  // unlimited: completions are not tracked
+        trace_write_queue_ = trace::LevelCounter(*tracer_, trace_runs_, "write queue", "writes");
+    if (tracer_->at(trace::Level::Command))
+        trace_read_ahead_ = trace::LevelCounter(*tracer_, trace_runs_, "read-ahead", "bytes");
 }
 
 void HarrisCore::sequencer() {

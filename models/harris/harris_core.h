@@ -105,6 +105,8 @@ public:
     // Records an FST waveform of the Verilated core into `fst_path` (harris.model must be rtl: the
     // TLM backend has no signals). Before sc_start. Throws InputError naming harris.model otherwise.
     void record_wave(const std::string& fst_path, const WaveWindow& window);
+    // With record_wave: clock edges of the core that fell in the window (0: the FST holds no cycle).
+    std::uint64_t wave_edges() const { return wave_edges_; }
 
 private:
     struct Buffer {
@@ -142,6 +144,7 @@ private:
                   unsigned length, std::array<sc_core::sc_time, kDdr2WaitReasons>* split);
     bool peek(const DmaPort::Source& source, std::vector<std::uint8_t>& bytes);  // debug read, for the TLM backend
     void update_irq();
+    void count_wave_edges(const sc_core::sc_time& first_edge, const sc_core::sc_time& period, std::uint64_t cycles);
     sc_core::sc_time clock_ceil(const sc_core::sc_time& t, const sc_core::sc_time& period) const;
 
     RunControl& run_;
@@ -150,6 +153,7 @@ private:
     config::Origin backend_origin_;
     int min_corners_;
     std::optional<WaveWindow> wave_;
+    std::uint64_t wave_edges_ = 0;
     bool store_onchip_;
     sc_core::sc_time stage1_period_, stage2_period_;
 
@@ -191,6 +195,7 @@ private:
     bool trace_stalls_ = false;
     trace::Track trace_runs_, trace_acks_, trace_stalls_track_;
     std::vector<StageSpan> trace_stages_;
+    trace::LevelCounter trace_write_queue_, trace_read_ahead_;  // transaction, command level
 };
 
 }  // namespace rvp

@@ -1,6 +1,10 @@
 #include "models/simctl/simctl.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <map>
+
+#include <fmt/format.h>
 
 #include "core/log.h"
 
@@ -37,13 +41,25 @@ SimCtl::SimCtl(sc_core::sc_module_name name, const config::Section& cfg, RunCont
         const char c = static_cast<char>(v & 0xFF);
         console_ += c;
         if (echo_ && log::console()) {
+            // A line goes out at its newline (stdout is line-buffered on a terminal): the progress
+            // line steps aside for it.
+            if (c == '\n') log::before_terminal_output();
             std::fputc(c, stdout);
-            if (c == '\n') std::fflush(stdout);
+            if (c == '\n') {
+                std::fflush(stdout);
+                log::after_terminal_output();
+            }
         }
     });
     registers.on_write(MARK, [this](std::uint32_t v) {
         marks_.emplace_back(access_time(), v);
-        if (tracer_) trace_mark(access_time(), v);
+        if (tracer_) tracer_->instant(trace_marks_, "MARK", access_time()).arg("phase", v);
+        start_phase(access_time(), v ? "phase " + std::to_string(v) : std::string());
+    });
+    registers.on_write(PHASE, [this](std::uint32_t address) {
+        std::string name = address ? phase_name_at(address) : std::string();
+        if (tracer_) tracer_->instant(trace_marks_, "PHASE", access_time()).arg("name", name);
+        start_phase(access_time(), std::move(name));
     });
     registers.on_read(
         TIME_LO,
@@ -65,23 +81,80 @@ void SimCtl::set_tracer(trace::Tracer* tracer) {
     if (!tracer_) return;
     trace_phases_ = tracer_->track("firmware", "phases");
     trace_marks_ = tracer_->track("firmware", "marks");
-    tracer_->at_finish([this](const sc_core::sc_time& end) { end_phase(end); });
+    tracer_->at_finish([this](const sc_core::sc_time& end) {
+        if (phase_open_) tracer_->span(trace_phases_, open_phase_.name, open_phase_.start, end);
+    });
 }
 
-void SimCtl::trace_mark(const sc_core::sc_time& at, std::uint32_t phase) {
+std::string SimCtl::phase_name_at(std::uint32_t address) {
+    // A name that cannot be read is a firmware bug the run survives: the phase is named by its address.
+    std::string name;
+    const char* problem = "has no NUL within 64 bytes";
+    for (std::size_t i = 0; i <= kMaxPhaseName; ++i) {
+        char c = 0;
+        if (!read_memory || !read_memory(address + i, &c, 1)) {
+            problem = "is not in memory";
+            break;
+        }
+        if (c == '\0') {
+            if (!name.empty()) return name;
+            problem = "is empty";
+            break;
+        }
+        name += c;
+    }
+    const std::string fallback = fmt::format("phase @0x{:08x}", address);
+    log::warning(basename(), fmt::format("PHASE name at 0x{:08x} {}; named \"{}\"", address, problem, fallback));
+    return fallback;
+}
+
+void SimCtl::start_phase(const sc_core::sc_time& at, std::string name) {
     end_phase(at);
-    trace_phase_ = phase;
-    trace_phase_start_ = at;
-    tracer_->instant(trace_marks_, "MARK", at).arg("phase", phase);
+    if (name.empty()) return;
+    open_phase_ = {std::move(name), at, at};
+    phase_open_ = true;
 }
 
 void SimCtl::end_phase(const sc_core::sc_time& at) {
-    if (trace_phase_ == 0) return;
-    tracer_->span(trace_phases_, "phase " + std::to_string(trace_phase_), trace_phase_start_, at)
-        .arg("phase", trace_phase_);
-    trace_phase_ = 0;
+    if (!phase_open_) return;
+    open_phase_.end = at;
+    if (tracer_) tracer_->span(trace_phases_, open_phase_.name, open_phase_.start, at);
+    phases_.push_back(std::move(open_phase_));
+    phase_open_ = false;
 }
 
-nlohmann::ordered_json SimCtl::metrics() const { return {{"console_text", console_}, {"marks", marks_.size()}}; }
+std::vector<SimCtl::Phase> SimCtl::phases() const {
+    std::vector<Phase> all = phases_;
+    if (phase_open_) all.push_back({open_phase_.name, open_phase_.start, sc_core::sc_time_stamp()});
+    return all;
+}
+
+nlohmann::ordered_json SimCtl::metrics() const {
+    // Per phase name, in the order the names first appear: how often and how long.
+    struct Totals {
+        std::size_t order = 0;
+        std::uint64_t count = 0;
+        double total_s = 0, max_s = 0;
+    };
+    std::map<std::string, Totals> by_name;
+    for (const Phase& p : phases()) {
+        Totals& t = by_name.try_emplace(p.name, Totals{by_name.size()}).first->second;
+        const double s = (p.end - p.start).to_seconds();
+        ++t.count;
+        t.total_s += s;
+        t.max_s = std::max(t.max_s, s);
+    }
+    std::vector<std::pair<std::string, Totals>> ordered(by_name.begin(), by_name.end());
+    std::sort(ordered.begin(), ordered.end(),
+              [](const auto& a, const auto& b) { return a.second.order < b.second.order; });
+    nlohmann::ordered_json phases = nlohmann::ordered_json::array();
+    for (const auto& [name, t] : ordered)
+        phases.push_back({{"name", name},
+                          {"count", t.count},
+                          {"total_s", t.total_s},
+                          {"mean_s", t.total_s / static_cast<double>(t.count)},
+                          {"max_s", t.max_s}});
+    return {{"console_text", console_}, {"marks", marks_.size()}, {"phases", phases}};
+}
 
 }  // namespace rvp

@@ -188,8 +188,14 @@ void Uart::transmitter() {
         if (record_tx_text_) tx_text_ += c;
         if (tx_line) tx_line(static_cast<std::uint8_t>(c));
         if (console_ && log::console()) {
+            // A line goes out at its newline (stdout is line-buffered on a terminal): the progress
+            // line steps aside for it.
+            if (c == '\n') log::before_terminal_output();
             std::fputc(c, stdout);
-            if (c == '\n') std::fflush(stdout);
+            if (c == '\n') {
+                std::fflush(stdout);
+                log::after_terminal_output();
+            }
         }
         if (tx_fifo_.empty()) pulse_irq();
     }

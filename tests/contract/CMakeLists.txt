@@ -197,3 +197,6 @@ rvp_contract_test(check_metric_section 2 "metric_section.yaml:7:5: metric 'cpu' 
 # The catalogue: a model's metric with its unit, a list, a mapping keyed by the run, a link's section.
 rvp_contract_test(list_metrics 0 "\ncpu.wfi_time_s  \\[s\\]\n.*\nplic.requests.\\*\n.*\nharris.run_records.N\n.*\nslam.\\*\n"
                   COMMAND ${VP} list --metrics)
+
+# --- Honest progress (issue 19): estimates, the progress line, waveform windows. ---
+include(${CMAKE_CURRENT_SOURCE_DIR}/progress_tests.cmake)

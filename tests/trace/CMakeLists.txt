@@ -7,7 +7,8 @@ set(TRACE_OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
 
 # The runs (CTest fixture trace_runs): the first stereo frame of corner_budget at transaction level
 # (DDR2 timed, every stage and wait present; 105 ms, half the run, keeps the trace at 25 MB),
-# corner_budget_ideal at frame level, and 50 ms of corner_budget at command level. The short runs end
+# corner_budget_ideal at frame level, and 80 ms of corner_budget at command level (the first
+# frame's capture and the start of its Harris run). The short runs end
 # at their time limit (exit 3): their traces must still be complete.
 rvp_cli_test(trace.run.corner_budget_transaction 3 "time limit of 105ms reached"
              run ${RVP_SCENARIOS}/corner_budget.yaml --quiet --out ${TRACE_OUT}/transaction --set time_limit=105ms
@@ -15,15 +16,15 @@ rvp_cli_test(trace.run.corner_budget_transaction 3 "time limit of 105ms reached"
 rvp_cli_test(trace.run.corner_budget_ideal_frame 0 "corner_budget_ideal: firmware exit 0.*7/7 expectations hold"
              run ${RVP_SCENARIOS}/corner_budget_ideal.yaml --quiet --out ${TRACE_OUT}/frame
              --trace ${TRACE_OUT}/frame/trace.json)
-rvp_cli_test(trace.run.corner_budget_command_50ms 3 "time limit of 50ms reached"
-             run ${RVP_SCENARIOS}/corner_budget.yaml --quiet --out ${TRACE_OUT}/command --set time_limit=50ms
+rvp_cli_test(trace.run.corner_budget_command_80ms 3 "time limit of 80ms reached"
+             run ${RVP_SCENARIOS}/corner_budget.yaml --quiet --out ${TRACE_OUT}/command --set time_limit=80ms
              --trace ${TRACE_OUT}/command/trace.json --trace-level command)
 # The SLAM firmware's first 3 s of door_approach (TLM cores, 3 s wall): the EKF engine's operations.
 rvp_cli_test(trace.run.door_approach_3s 3 "time limit of 3s reached"
              run ${RVP_SCENARIOS}/door_approach.yaml --quiet --out ${TRACE_OUT}/slam --set time_limit=3s
              --set harris.model=tlm --set ekf.model=tlm --trace ${TRACE_OUT}/slam/trace.json)
 set_tests_properties(trace.run.corner_budget_transaction trace.run.corner_budget_ideal_frame
-                     trace.run.corner_budget_command_50ms trace.run.door_approach_3s
+                     trace.run.corner_budget_command_80ms trace.run.door_approach_3s
                      PROPERTIES FIXTURES_SETUP trace_runs)
 
 # Reads the runs' traces and reports; no SystemC in it, so a plain GoogleTest program. Labelled

@@ -37,6 +37,8 @@ struct TracedRun {
     std::map<std::pair<int, int>, std::string> threads;  // (pid, tid) -> name
     // "process/thread" -> spans and instants, in file order.
     std::map<std::string, std::vector<Span>> spans, instants;
+    // "process/name" -> counter samples (ph C; dur 0, the values in args), in file order.
+    std::map<std::string, std::vector<Span>> counters;
 
     std::vector<Span> spans_of(const std::string& track) const {
         auto it = spans.find(track);
@@ -73,9 +75,13 @@ const TracedRun& traced_run(const std::string& name) {
     }
     for (const Json& e : r.trace.at("traceEvents")) {
         if (e.at("ph") == "M") continue;
-        const std::string track = r.processes.at(e.at("pid")) + "/" + r.threads.at({e.at("pid"), e.at("tid")});
         Span s{e.at("name"), ps_of_us(e.at("ts")), e.contains("dur") ? ps_of_us(e.at("dur")) : 0,
                e.contains("args") ? e.at("args") : Json::object()};
+        if (e.at("ph") == "C") {
+            r.counters[r.processes.at(e.at("pid")) + "/" + s.name].push_back(s);
+            continue;
+        }
+        const std::string track = r.processes.at(e.at("pid")) + "/" + r.threads.at({e.at("pid"), e.at("tid")});
         (e.at("ph") == "X" ? r.spans : r.instants)[track].push_back(s);
     }
     return cache.emplace(name, std::move(r)).first->second;
@@ -89,13 +95,16 @@ void expect_valid_format(const TracedRun& r, const std::string& level) {
     for (const Json& e : r.trace.at("traceEvents")) {
         ASSERT_TRUE(e.contains("ph") && e.contains("pid") && e.contains("name")) << e.dump();
         const std::string ph = e.at("ph");
-        ASSERT_TRUE(ph == "X" || ph == "i" || ph == "M") << e.dump();
+        ASSERT_TRUE(ph == "X" || ph == "i" || ph == "C" || ph == "M") << e.dump();
         if (ph == "M") continue;
         ++events;
         ASSERT_TRUE(e.at("name").is_string() && e.at("tid").is_number_unsigned() && e.at("ts").is_number()) << e.dump();
         EXPECT_GE(e.at("ts").get<double>(), 0.0);
         if (ph == "X") {
             EXPECT_GE(e.at("dur").get<double>(), 0.0) << e.dump();
+        } else if (ph == "C") {
+            ASSERT_TRUE(e.contains("args") && !e.at("args").empty()) << e.dump();
+            for (const auto& [key, value] : e.at("args").items()) EXPECT_TRUE(value.is_number()) << e.dump();
         } else {
             EXPECT_EQ(e.at("s"), "t");
         }
@@ -380,4 +389,121 @@ TEST(TraceSlam, EkfOperationsAreSpansThatMatchTheReport) {
         busy += time;
     }
     EXPECT_NEAR(static_cast<double>(busy), static_cast<double>(ps_of_s(ekf.at("busy_s"))), 2.0);
+}
+
+// The busy share per cpu.trace_busy_window (1 ms), integrated over the run, is the CPU's busy time.
+TEST(TraceTransaction, CpuBusyShareCounterIntegratesToTheBusyTime) {
+    const TracedRun& r = traced_run("transaction");
+    std::vector<Span> spans = r.spans_of("cpu/busy / wfi");
+    std::int64_t busy = 0;
+    for (const Span& s : spans) busy += s.name == "busy" ? s.dur : 0;
+    const std::vector<Span>& samples = r.counters.at("cpu/busy");
+    ASSERT_GE(samples.size(), 2u);
+    const std::int64_t end = ps_of_s(r.report.at("metrics").at("run").at("simulated_time_s"));
+    const std::int64_t window = 1'000'000'000;  // 1 ms, the key's default
+    EXPECT_EQ(samples.front().start, 0);
+    double integral = 0;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+        const double share = samples[i].args.at("share").get<double>();
+        EXPECT_GE(share, 0.0);
+        EXPECT_LE(share, 1.0);
+        EXPECT_EQ(samples[i].start % window, 0) << "a sample starts a window";
+        if (i > 0) {
+            EXPECT_NE(share, samples[i - 1].args.at("share").get<double>()) << "written on change only";
+        }
+        const std::int64_t until = i + 1 < samples.size() ? samples[i + 1].start : end;
+        integral += share * static_cast<double>(until - samples[i].start);
+    }
+    // The shares are doubles of whole windows: a few ps of rounding over the run at most.
+    EXPECT_NEAR(integral, static_cast<double>(busy), 100.0);
+}
+
+// The camera receivers' FIFO fill and the Harris read-ahead: within their configured limits, and the
+// FIFO's highest sample is the report's max_fifo_bytes.
+TEST(TraceTransaction, FifoAndReadAheadCountersStayWithinTheirLimits) {
+    const TracedRun& r = traced_run("transaction");
+    const Json& m = r.report.at("metrics");
+    for (const char* rx : {"cam_rx_left", "cam_rx_right"}) {
+        // Written on change only: the FIFO holds one burst at each write's completion while DDR2
+        // keeps up, so a few samples per frame.
+        const std::vector<Span>& fifo = r.counters.at(std::string(rx) + "/fifo");
+        ASSERT_GE(fifo.size(), 2u) << rx;
+        for (std::size_t i = 1; i < fifo.size(); ++i) EXPECT_NE(fifo[i].args.at("bytes"), fifo[i - 1].args.at("bytes"));
+        std::uint64_t highest = 0;
+        for (const Span& s : fifo) highest = std::max(highest, s.args.at("bytes").get<std::uint64_t>());
+        EXPECT_EQ(highest, m.at(rx).at("max_fifo_bytes").get<std::uint64_t>()) << rx;
+        EXPECT_LE(highest, m.at(rx).at("fifo_depth").get<std::uint64_t>()) << rx;
+        // Empty when a frame's last write is done (the run ends during the second frame's capture).
+        EXPECT_TRUE(std::any_of(fifo.begin() + 1, fifo.end(), [](const Span& s) { return s.args.at("bytes") == 0; }))
+            << rx;
+    }
+    const Json& dma = m.at("harris").at("dma");
+    // The read-ahead changes with every burst: command level only.
+    EXPECT_FALSE(r.counters.count("harris/read-ahead"));
+    const std::vector<Span>& ahead = traced_run("command").counters.at("harris/read-ahead");
+    ASSERT_GT(ahead.size(), 100u);
+    for (const Span& s : ahead)
+        EXPECT_LE(s.args.at("bytes").get<std::uint64_t>(), dma.at("queue_bytes").get<std::uint64_t>());
+    // corner_budget's Harris DMA preset has a write queue of 1: its track exists and stays within it.
+    const std::vector<Span>& writes = r.counters.at("harris/write queue");
+    ASSERT_FALSE(writes.empty());
+    for (const Span& s : writes)
+        EXPECT_LE(s.args.at("writes").get<std::uint64_t>(), dma.at("max_writes_in_flight").get<std::uint64_t>());
+}
+
+// The SLAM firmware names its phases (simctl PHASE): each keyframe is a run of named phases from
+// "capture" to "ekf update" with no gap or overlap, and the phases last what the firmware's own
+// timeline (read through TIME_LO right after each PHASE write) says.
+TEST(TraceSlam, NamedPhasesTileEachKeyframeAndMatchTheTimeline) {
+    const TracedRun& r = traced_run("slam");
+    std::vector<Span> phases = r.spans_of("firmware/phases");
+    std::sort(phases.begin(), phases.end(), [](const Span& a, const Span& b) { return a.start < b.start; });
+    std::vector<std::vector<Span>> keyframes;
+    for (std::size_t i = 0; i < phases.size(); ++i) {
+        if (i == 0 || phases[i].start != phases[i - 1].end()) keyframes.emplace_back();
+        EXPECT_TRUE(i == 0 || phases[i].start >= phases[i - 1].end()) << "phases overlap at " << phases[i].start;
+        keyframes.back().push_back(phases[i]);
+    }
+    const Json& timeline = r.report.at("metrics").at("slam").at("timeline");
+    ASSERT_GE(timeline.size(), 2u);
+    // The run ends at its time limit: a last keyframe may be cut short, all before it are whole.
+    ASSERT_GE(keyframes.size(), timeline.size());
+    const std::vector<std::string> order = {"capture",     "harris left", "harris right", "match",
+                                            "triangulate", "ekf predict", "ekf update"};
+    for (std::size_t k = 0; k < timeline.size(); ++k) {
+        const Json& row = timeline[k];
+        std::vector<std::string> names;
+        for (const Span& s : keyframes[k]) names.push_back(s.name);
+        ASSERT_EQ(names, order) << "keyframe " << k;
+        std::map<std::string, std::int64_t> d;
+        for (const Span& s : keyframes[k]) d[s.name] = s.dur;
+        // The firmware reads the time one MMIO read after each PHASE write: its stage times and the
+        // phase boundaries differ by that read's latency (a few bus clocks), not by more than 1 us.
+        const double tolerance = 1e6;
+        const auto near = [&](const char* stage, std::int64_t ps) {
+            EXPECT_NEAR(static_cast<double>(ps), static_cast<double>(ps_of_s(row.at(stage))), tolerance)
+                << "keyframe " << k << " " << stage;
+        };
+        near("harris_s", d["harris left"] + d["harris right"]);
+        near("match_s", d["match"]);
+        near("triangulate_s", d["triangulate"]);
+        near("predict_s", d["ekf predict"]);
+        near("update_s", d["ekf update"]);
+        // "capture" starts in the latch handler at the captured left frame's VSYNC interrupt and
+        // ends where the report's capture stage ends.
+        const std::int64_t vsync = ps_of_s(row.at("vsync_s"));
+        EXPECT_GE(keyframes[k].front().start, vsync);
+        EXPECT_NEAR(static_cast<double>(keyframes[k].front().end()),
+                    static_cast<double>(vsync + ps_of_s(row.at("capture_s"))), tolerance);
+        // The report's timeline row carries the same phases by name.
+        for (const Span& s : keyframes[k])
+            EXPECT_NEAR(static_cast<double>(ps_of_s(row.at("phases").at(s.name))), static_cast<double>(s.dur), 1.0)
+                << "keyframe " << k << " " << s.name;
+    }
+    // simctl's per-name totals in report.json are the spans' sums.
+    for (const Json& p : r.report.at("metrics").at("simctl").at("phases")) {
+        std::int64_t total = 0;
+        for (const Span& s : phases) total += s.name == p.at("name") ? s.dur : 0;
+        EXPECT_NEAR(static_cast<double>(total), static_cast<double>(ps_of_s(p.at("total_s"))), 2.0) << p.dump();
+    }
 }

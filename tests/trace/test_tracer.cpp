@@ -2,6 +2,8 @@
 // phase spans simctl derives from MARK writes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -226,4 +228,73 @@ TEST(SimCtlTrace, MarksAreInstantsAndPhasesRunFromOneMarkToTheNext) {
     EXPECT_EQ(spans[2]["name"], "phase 7");
     EXPECT_EQ(spans[2]["ts"], 5);
     EXPECT_EQ(spans[2]["dur"], 4);
+}
+
+TEST(SimCtlTrace, PhaseWritesNameTheirSpansFromFirmwareMemory) {
+    config::Registry reg;
+    reg.add(SimCtl::config_spec());
+    config::Settings settings(reg);
+    RunControl run;
+    SimCtl simctl("simctl_named", settings.section("simctl"), run);
+    // Firmware memory: two names at 0x100 and 0x110, a name without a NUL at 0x200 (64 'x').
+    std::vector<char> memory(0x300, 'x');
+    const auto put = [&memory](std::size_t at, const std::string& text) {
+        std::copy(text.begin(), text.end(), memory.begin() + static_cast<std::ptrdiff_t>(at));
+        memory[at + text.size()] = '\0';
+    };
+    put(0x100, "harris left");
+    put(0x110, "match");
+    simctl.read_memory = [&memory](std::uint64_t address, void* out, std::size_t bytes) {
+        if (address + bytes > memory.size()) return false;
+        std::memcpy(out, memory.data() + address, bytes);
+        return true;
+    };
+    test::BusProbe probe("probe_named");
+    probe.socket.bind(simctl.socket);
+    const std::string path = temp_path("named_phases.json");
+    trace::Tracer tracer(path, trace::Level::Frame);
+    simctl.set_tracer(&tracer);
+    sc_core::sc_start(sc_time(1, SC_US));
+    probe.write32(SimCtl::PHASE, 0x100);  // "harris left" from 1 us
+    sc_core::sc_start(sc_time(2, SC_US));
+    probe.write32(SimCtl::PHASE, 0x110);  // ends it at 3 us, "match" begins
+    sc_core::sc_start(sc_time(1, SC_US));
+    probe.write32(SimCtl::PHASE, 0);      // "match" ends at 4 us
+    probe.write32(SimCtl::PHASE, 0x200);  // no NUL: named by its address
+    sc_core::sc_start(sc_time(1, SC_US));
+    probe.write32(SimCtl::PHASE, 0x1000);  // not memory: named by its address
+    sc_core::sc_start(sc_time(1, SC_US));
+    probe.write32(SimCtl::MARK, 2);  // numbered marks still work beside names
+    sc_core::sc_start(sc_time(1, SC_US));
+
+    const std::vector<SimCtl::Phase> phases = simctl.phases();  // the last one still open: ends now
+    ASSERT_EQ(phases.size(), 5u);
+    EXPECT_EQ(phases[0].name, "harris left");
+    EXPECT_EQ(phases[0].start, sc_time(1, SC_US));
+    EXPECT_EQ(phases[0].end, sc_time(3, SC_US));
+    EXPECT_EQ(phases[1].name, "match");
+    EXPECT_EQ(phases[1].end, sc_time(4, SC_US));
+    EXPECT_EQ(phases[2].name, "phase @0x00000200");
+    EXPECT_EQ(phases[3].name, "phase @0x00001000");
+    EXPECT_EQ(phases[4].name, "phase 2");
+    EXPECT_EQ(phases[4].end, sc_time(7, SC_US));
+    const nlohmann::ordered_json m = simctl.metrics();
+    ASSERT_EQ(m["phases"].size(), 5u);
+    EXPECT_EQ(m["phases"][0]["name"], "harris left");
+    EXPECT_EQ(m["phases"][0]["count"], 1);
+    EXPECT_DOUBLE_EQ(m["phases"][0]["total_s"].get<double>(), 2e-6);
+
+    tracer.finish(sc_time(7, SC_US));
+    const nlohmann::json trace = nlohmann::json::parse(read_text(path));
+    const auto spans = events(trace, "X");
+    ASSERT_EQ(spans.size(), 5u);
+    EXPECT_EQ(spans[0]["name"], "harris left");
+    EXPECT_EQ(spans[0]["ts"], 1);
+    EXPECT_EQ(spans[0]["dur"], 2);
+    EXPECT_EQ(spans[1]["name"], "match");
+    EXPECT_EQ(spans[4]["name"], "phase 2");
+    EXPECT_EQ(spans[4]["dur"], 1);
+    const auto named = events(trace, "i", "PHASE");
+    ASSERT_EQ(named.size(), 5u);
+    EXPECT_EQ(named[2]["args"]["name"], "");  // PHASE 0 only ends the phase
 }

@@ -13,12 +13,15 @@
 #include <optional>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "core/input_error.h"
 #include "core/log.h"
 #include "core/output_file.h"
 #include "rtl/stereo/ref/stereo_keys.h"
 #include "vp/platform/soc.h"
 #include "vp/report/run_report.h"
+#include "vp/run/run_estimate.h"
 #include "vp/run/session.h"
 #include "vp/scenario/scenario.h"
 #include "vp/slam/slam_link.h"
@@ -124,25 +127,29 @@ void show_config(const Scenario& s, const config::Settings& settings) {
     }
 }
 
-// One progress line on a terminal, redrawn in place.
+// One progress line on a terminal (stderr), redrawn in place; console output steps around it
+// (log::set_progress_line). The ETA is to the time limit at the speed so far ("<=": the firmware
+// may end the run sooner).
 class Progress {
 public:
-    explicit Progress(bool enabled) : enabled_(enabled) {}
+    Progress(bool enabled, double limit_s) : enabled_(enabled), limit_s_(limit_s) {}
     void show(double simulated_s, double wall_s) {
         if (!enabled_) return;
-        std::fprintf(stderr, "\r  simulated %.6f s  wall %.1f s  speed %.3gx real time   ", simulated_s, wall_s,
-                     wall_s > 0 ? simulated_s / wall_s : 0.0);
-        std::fflush(stderr);
-        drawn_ = true;
+        const double speed = wall_s > 0 ? simulated_s / wall_s : 0.0;
+        // Under 80 columns: a wrapped line could not be redrawn in place.
+        const std::string eta = speed > 0 && limit_s_ > simulated_s
+                                    ? "  ETA <= " + run::format_duration((limit_s_ - simulated_s) / speed)
+                                    : "";
+        log::set_progress_line(fmt::format("  simulated {:.3f} s of {:g} s  wall {:.1f} s  speed {:.3g}x{}",
+                                           simulated_s, limit_s_, wall_s, speed, eta));
     }
     void clear() {
-        if (drawn_) std::fprintf(stderr, "\r%80s\r", "");
-        drawn_ = false;
+        if (enabled_) log::set_progress_line("");
     }
 
 private:
     bool enabled_;
-    bool drawn_ = false;
+    double limit_s_;
 };
 
 }  // namespace
@@ -188,6 +195,17 @@ int run(const RunOptions& options) {
         show_config(scenario, settings);
         return Pass;
     }
+    session_options.trace_file = options.trace_file;
+    session_options.trace_level = *trace_level;
+    session_options.wave_spec = options.wave;
+    // Said before a long run starts (RTL cores on a long scenario, a waveform or a detailed trace).
+    const run::RunEstimate estimate = run::estimate_run(scenario, settings, session_options);
+    if (options.estimate) {
+        std::printf("robot-vp: %s: %s\n", scenario.name.c_str(), estimate.describe().c_str());
+        return Pass;
+    }
+    if (!options.quiet && estimate.worth_saying())
+        std::fprintf(stderr, "robot-vp: %s: %s\n", scenario.name.c_str(), estimate.describe().c_str());
     session_options.out_dir = options.out_dir.empty() ? fs::path("out") / scenario.name : fs::path(options.out_dir);
     // Before the run, so a folder that cannot take the report costs no simulation.
     if (const std::string problem = output_directory_problem(session_options.out_dir.string()); !problem.empty()) {
@@ -202,9 +220,6 @@ int run(const RunOptions& options) {
         std::error_code ignored;
         fs::remove(session_options.out_dir / stale, ignored);
     }
-    session_options.trace_file = options.trace_file;
-    session_options.trace_level = *trace_level;
-    session_options.wave_spec = options.wave;
     // An environment switch nobody can see must not mean "off" by mistake: only 0, 1 or unset.
     const char* env_check = std::getenv("RVP_TLM_CHECK");
     if (env_check && *env_check && std::string(env_check) != "0" && std::string(env_check) != "1") {
@@ -236,7 +251,7 @@ int run(const RunOptions& options) {
     }
 
     const bool on_terminal = !options.quiet && isatty(STDERR_FILENO);
-    Progress progress(on_terminal);
+    Progress progress(on_terminal, static_cast<double>(scenario.time_limit_ps) * 1e-12);
     session->run(on_terminal, [&progress](double simulated_s, double wall_s) { progress.show(simulated_s, wall_s); });
     progress.clear();
 
@@ -251,9 +266,12 @@ int run(const RunOptions& options) {
         return SimulationError;
     }
     const report::Verdict verdict = report::verdict_of(record);
-    const int code = verdict == report::Verdict::Error || verdict == report::Verdict::Interrupted ? SimulationError
-                     : verdict == report::Verdict::Fail                                           ? ExpectationFailed
-                                                                                                  : Pass;
+    int code = verdict == report::Verdict::Error || verdict == report::Verdict::Interrupted ? SimulationError
+               : verdict == report::Verdict::Fail                                           ? ExpectationFailed
+                                                                                            : Pass;
+    // A waveform asked for and not written is a failed run, not a silent empty file.
+    const bool empty_wave = record.wave && record.wave->clock_edges == 0;
+    if (empty_wave && code == Pass) code = ExpectationFailed;
     try {
         report::write_run_report(session->out_dir(), report::run_report(scenario, settings, record, code));
     } catch (const OutputError& e) {
@@ -266,6 +284,7 @@ int run(const RunOptions& options) {
         report::run_summary(scenario, record, (session->out_dir() / "report.json").string(), options.quiet).c_str(),
         stdout);
     std::fflush(stdout);
+    if (empty_wave) print_error(record.warnings.back());
     return code;
 }
 

@@ -19,6 +19,7 @@ struct RunOptions {
     int gdb_port = 0;  // 0: no debugger
     bool quiet = false;
     bool show_config = false;
+    bool estimate = false;              // print how long the run would take and what it would write, then exit
     std::string trace_file;             // empty: no timeline trace
     std::string trace_level = "frame";  // frame | transaction | command
     std::string wave;                   // "harris[:from..to]"; empty: no waveform

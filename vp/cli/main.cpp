@@ -58,6 +58,9 @@ int sc_main(int argc, char* argv[]) {
                       "trap report; the report keeps them)");
     run_cmd->add_flag("--show-config", run.show_config,
                       "Print the effective configuration (defaults, file, --set) and exit");
+    run_cmd->add_flag("--estimate", run.estimate,
+                      "Print roughly how long the run will take and how much it will write (from the scenario's "
+                      "time limit and the measured speeds in vp/run/run_estimate.cpp), then exit without running");
     run_cmd->add_flag("--tlm-check", run.tlm_check,
                       "Check every TLM-2.0 call against the IEEE 1666-2011 rules (also RVP_TLM_CHECK=1); "
                       "a violation is a simulation error");

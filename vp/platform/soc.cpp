@@ -113,6 +113,9 @@ Soc::Soc(sc_core::sc_module_name name, const config::Settings& settings, RunCont
     bind_to_ddr2("ekf", ekf.dma);
     bind_to_ddr2("dvi_out", dvi_out.dma);
     dvi_out.encoder = &ch7301c;
+    simctl.read_memory = [this](std::uint64_t address, void* out, std::size_t bytes) {
+        return read_memory(address, out, bytes);
+    };
     dvi_i2c.attach(ch7301c);
     cam_left.sink = &left_dvp_;
     cam_right.sink = &cam_rx_right;

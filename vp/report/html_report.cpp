@@ -480,13 +480,21 @@ std::string slam_section(const Json& metrics, const std::string& run_dir) {
     const Json& timeline = member(slam, "timeline");
     std::string chart;
     if (timeline.is_array() && !timeline.empty()) {
+        // The firmware's named phases when it names them (from the first keyframe's start), else
+        // the stages of its record.
+        const Json& named = member(timeline[0], "phases");
         std::vector<std::string> stages;
-        for (const char* s : {"capture_s", "harris_s", "match_s", "triangulate_s", "predict_s", "update_s"})
-            if (has_number(timeline[0], s)) stages.push_back(s);
+        if (named.is_object())
+            for (const auto& [name, seconds] : named.items()) stages.push_back(name);
+        else
+            for (const char* s : {"capture_s", "harris_s", "match_s", "triangulate_s", "predict_s", "update_s"})
+                if (has_number(timeline[0], s)) stages.push_back(s);
         std::vector<Bar> bars;
         for (const Json& k : timeline) {
             Bar b{"keyframe " + text(k, "keyframe") + " (frame " + text(k, "camera_frame") + ")", {}};
-            for (const auto& s : stages) b.values.push_back(number(k, s.c_str()));
+            const Json& from = named.is_object() ? member(k, "phases") : k;
+            for (const auto& s : stages)
+                b.values.push_back(has_number(from, s.c_str()) ? number(from, s.c_str()) : 0.0);
             bars.push_back(b);
         }
         chart = stacked_bar_chart("slam-timeline", "Keyframe timeline: from the left frame's VSYNC to the EKF update",

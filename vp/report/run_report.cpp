@@ -85,7 +85,11 @@ nlohmann::ordered_json run_report(const Scenario& scenario, const config::Settin
                            {"level", trace::level_name(run.trace->level)},
                            {"events", run.trace->events},
                            {"bytes", run.trace->bytes}};
-    if (run.wave) report["wave"] = {{"file", run.wave->file}, {"core", "harris"}, {"window", run.wave->window}};
+    if (run.wave)
+        report["wave"] = {{"file", run.wave->file},
+                          {"core", "harris"},
+                          {"window", run.wave->window},
+                          {"clock_edges", run.wave->clock_edges}};
     report["verdict"] = verdict_name(verdict_of(run));
     report["exit_code"] = exit_code;
     // Host figures vary from run to run; everything above this section is a function of the

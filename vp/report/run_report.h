@@ -29,7 +29,8 @@ struct TraceFile {
 // The waveform a run wrote (--wave).
 struct WaveFile {
     std::string file;
-    std::string window;  // --wave as given
+    std::string window;             // --wave as given
+    std::uint64_t clock_edges = 0;  // the core's clock edges in the window (0: the file holds no cycle)
 };
 
 // A finished run, as the session saw it.

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <system_error>
 
+#include <fmt/format.h>
 #include <systemc>
 
 #include "core/input_file.h"
@@ -19,6 +20,19 @@ namespace rvp::run {
 namespace fs = std::filesystem;
 
 namespace {
+
+// Why harris.fst is empty, with the runs' times so the next window can be chosen.
+std::string empty_wave_message(const std::string& spec, const std::vector<HarrisRun>& runs) {
+    std::string where = "the core did not run at all";
+    if (!runs.empty()) {
+        const auto ms = [](const sc_core::sc_time& t) { return fmt::format("{:.3f} ms", t.to_seconds() * 1e3); };
+        where = fmt::format("the core ran {} time{} (runs 0 to {}), from {} (run 0 starts) to {} (run {} ends)",
+                            runs.size(), runs.size() == 1 ? "" : "s", runs.size() - 1, ms(runs.front().start),
+                            ms(runs.back().done), runs.size() - 1);
+    }
+    return "--wave " + spec + ": the Harris core was never clocked in that window, so harris.fst holds no cycle; " +
+           where;
+}
 
 // "main+0x1c": the ELF symbol whose bytes hold `pc` (a sized function or object), else the nearest
 // label at or below it; "" when the ELF has no symbols there.
@@ -230,7 +244,11 @@ report::RunRecord Session::finish() {
     r.trap_expected = expects_trap(scenario_);
     r.expectations = evaluate_all(expect, r.metrics, r.failed_expectations);
     r.warnings = soc_->harris.low_corner_warnings();
-    if (options_.wave) r.wave = report::WaveFile{(options_.out_dir / "harris.fst").string(), options_.wave_spec};
+    if (options_.wave) {
+        r.wave =
+            report::WaveFile{(options_.out_dir / "harris.fst").string(), options_.wave_spec, soc_->harris.wave_edges()};
+        if (r.wave->clock_edges == 0) r.warnings.push_back(empty_wave_message(options_.wave_spec, soc_->harris.runs()));
+    }
     r.host_models = {{"harris", soc_->harris.host_metrics()}, {"ekf", soc_->ekf.host_metrics()}};
     r.tlm_check = soc_->tlm_check();
     return r;

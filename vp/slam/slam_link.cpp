@@ -551,10 +551,28 @@ public:
             [&soc](std::uint64_t a, void* out, std::size_t n) { return soc.read_memory(a, out, n); }, *report, params_,
             *run.scenario.scene, captures, frame_period, simulated_s, (run.out_dir / "top_view.png").string());
         metrics["slam"] = ev.metrics;
+        add_keyframe_phases(soc.simctl.phases(), metrics["slam"]);
         return ev.timeline_table;
     }
 
 private:
+    // Each keyframe's named firmware phases (simctl PHASE) in its timeline row, as "phases": {name:
+    // seconds}. The firmware names a keyframe's stages back to back from "capture" to the end of
+    // "ekf update" and then ends the phase, so keyframe k is the k-th run of phases without a gap.
+    static void add_keyframe_phases(const std::vector<SimCtl::Phase>& phases, nlohmann::ordered_json& slam) {
+        std::vector<nlohmann::ordered_json> keyframes;
+        for (std::size_t i = 0; i < phases.size(); ++i) {
+            if (i == 0 || phases[i].start != phases[i - 1].end)
+                keyframes.emplace_back(nlohmann::ordered_json::object());
+            keyframes.back()[phases[i].name] = (phases[i].end - phases[i].start).to_seconds();
+        }
+        if (!slam.contains("timeline")) return;
+        for (auto& row : slam["timeline"]) {
+            const std::size_t k = row.value("keyframe", keyframes.size());
+            if (k < keyframes.size()) row["phases"] = keyframes[k];
+        }
+    }
+
     slam_params params_{};  // as written before the run; the evaluation needs them
 };
 
