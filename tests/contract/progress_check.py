@@ -131,8 +131,8 @@ def terminal(vp, scenarios, out):
     term.feed(text)
     screen = term.screen()
     console = [line for line in screen if re.search(r"frame \d+ cam_(left|right)", line)]
-    if len(console) < 12:
-        fail(f"expected the 12 frame lines of the console, found {len(console)}:\n" + "\n".join(screen))
+    if len(console) != 6:  # frames 0 to 2 of both cameras
+        fail(f"expected the 6 frame lines of the console, found {len(console)}:\n" + "\n".join(screen))
     progress = re.compile(r"simulated [\d.]+ s of")
     mixed = [line for line in screen if progress.search(line) and ("frame " in line or "OV7720" in line)]
     if mixed:

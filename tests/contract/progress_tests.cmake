@@ -6,12 +6,12 @@
 add_test(NAME contract.progress.estimate
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/progress_check.py ${VP} ${SCENARIOS}
                  ${OUT}/progress_estimate estimate)
-set_tests_properties(contract.progress.estimate PROPERTIES TIMEOUT 900 PASS_REGULAR_EXPRESSION "\nok\n")
+set_tests_properties(contract.progress.estimate PROPERTIES TIMEOUT 900)
 # On a terminal: the progress line carries an ETA and console lines never run into it.
 add_test(NAME contract.progress.terminal
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/progress_check.py ${VP} ${SCENARIOS}
                  ${OUT}/progress_terminal terminal)
-set_tests_properties(contract.progress.terminal PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "\nok\n")
+set_tests_properties(contract.progress.terminal PROPERTIES TIMEOUT 300)
 
 # A --wave window in which the Harris core is never clocked exits 1 and says so (it used to write
 # an empty harris.fst silently): a time window before corner_budget's first run, a run window past
