@@ -142,6 +142,30 @@ TEST(HtmlReport, SlamTimelineStacksItsSixStages) {
     EXPECT_NE(page.find("Top view /nonexistent/top_view.png is not readable as a PNG."), std::string::npos);
 }
 
+TEST(HtmlReport, SlamKeyframesListTheFirmwaresNamedPhases) {
+    ordered_json r = two_frame_report();
+    ordered_json timeline = ordered_json::array();
+    for (int k = 0; k < 2; ++k)
+        timeline.push_back({{"keyframe", k},
+                            {"capture_s", 0.03},
+                            {"total_s", 0.05},
+                            {"phases", {{"capture", 0.03}, {"harris left", 0.0066}, {"ekf update", 0.02 + 0.01 * k}}}});
+    r["metrics"]["slam"] = {{"status", "finished"}, {"timeline", timeline}};
+    const std::string page = rvp::render_html_report(r, "");
+    const std::size_t table = page.find("<table class=\"records\" id=\"slam-phases\">");
+    ASSERT_NE(table, std::string::npos);
+    const std::string rows = page.substr(table, page.find("</table>", table) - table);
+    EXPECT_NE(rows.find("<th>keyframe</th><th>capture</th><th>harris left</th><th>ekf update</th>"), std::string::npos);
+    EXPECT_NE(rows.find("<td class=\"num\">1</td><td class=\"num\">30 ms</td><td class=\"num\">6.6 ms</td>"
+                        "<td class=\"num\">30 ms</td>"),
+              std::string::npos)
+        << rows;
+    // Without named phases (a firmware that only marks numbers) there is no such table.
+    for (auto& k : timeline) k = {{"keyframe", k["keyframe"]}, {"capture_s", 0.03}, {"total_s", 0.05}};
+    r["metrics"]["slam"]["timeline"] = timeline;
+    EXPECT_EQ(rvp::render_html_report(r, "").find("id=\"slam-phases\""), std::string::npos);
+}
+
 TEST(HtmlReport, MissingOrOddlyTypedPartsLeaveSectionsOut) {
     const std::string empty = rvp::render_html_report(ordered_json::object(), "");
     EXPECT_EQ(empty.rfind("<!DOCTYPE html>", 0), 0u);

@@ -444,6 +444,28 @@ std::string embedded_image(const std::string& file, const std::string& alt) {
            "\">";
 }
 
+// The firmware's named phases of each keyframe (timeline[k].phases, from simctl PHASE), one column
+// per name in the first keyframe's order.
+std::string keyframe_phases_table(const Json& timeline) {
+    const auto named = [](const Json& k) { return member(k, "phases").is_object() && !member(k, "phases").empty(); };
+    if (!timeline.is_array() || timeline.empty() || !named(timeline[0])) return "";
+    std::vector<std::string> names;
+    for (const auto& [name, seconds] : member(timeline[0], "phases").items()) names.push_back(name);
+    std::string out =
+        "<table class=\"records\" id=\"slam-phases\">\n<caption>Firmware phases per keyframe</caption>\n"
+        "<tr><th>keyframe</th>";
+    for (const auto& n : names) out += "<th>" + html_escape(n) + "</th>";
+    out += "</tr>\n";
+    for (const Json& k : timeline) {
+        const Json& phases = member(k, "phases");
+        out += "<tr>" + num_cell(text(k, "keyframe"));
+        for (const auto& n : names)
+            out += num_cell(has_number(phases, n.c_str()) ? format_seconds(number(phases, n.c_str())) : "");
+        out += "</tr>\n";
+    }
+    return out + "</table>\n";
+}
+
 std::string slam_section(const Json& metrics, const std::string& run_dir) {
     const Json& slam = member(metrics, "slam");
     if (!slam.is_object() || slam.empty()) return "";
@@ -480,21 +502,13 @@ std::string slam_section(const Json& metrics, const std::string& run_dir) {
     const Json& timeline = member(slam, "timeline");
     std::string chart;
     if (timeline.is_array() && !timeline.empty()) {
-        // The firmware's named phases when it names them (from the first keyframe's start), else
-        // the stages of its record.
-        const Json& named = member(timeline[0], "phases");
         std::vector<std::string> stages;
-        if (named.is_object())
-            for (const auto& [name, seconds] : named.items()) stages.push_back(name);
-        else
-            for (const char* s : {"capture_s", "harris_s", "match_s", "triangulate_s", "predict_s", "update_s"})
-                if (has_number(timeline[0], s)) stages.push_back(s);
+        for (const char* s : {"capture_s", "harris_s", "match_s", "triangulate_s", "predict_s", "update_s"})
+            if (has_number(timeline[0], s)) stages.push_back(s);
         std::vector<Bar> bars;
         for (const Json& k : timeline) {
             Bar b{"keyframe " + text(k, "keyframe") + " (frame " + text(k, "camera_frame") + ")", {}};
-            const Json& from = named.is_object() ? member(k, "phases") : k;
-            for (const auto& s : stages)
-                b.values.push_back(has_number(from, s.c_str()) ? number(from, s.c_str()) : 0.0);
+            for (const auto& s : stages) b.values.push_back(number(k, s.c_str()));
             bars.push_back(b);
         }
         chart = stacked_bar_chart("slam-timeline", "Keyframe timeline: from the left frame's VSYNC to the EKF update",
@@ -515,6 +529,7 @@ std::string slam_section(const Json& metrics, const std::string& run_dir) {
            "</div>\n";
     if (timeline.is_array() && !timeline.empty())
         out += "<details><summary>Timeline table</summary>\n" + records_table(timeline) + "</details>\n";
+    out += keyframe_phases_table(timeline);
     return out + "</section>\n";
 }
 
