@@ -564,7 +564,7 @@ void HarrisCore::set_tracer(trace::Tracer* tracer) {
     if (trace_stalls_) trace_stalls_track_ = tracer_->track(basename(), "ddr2 stalls");
     if (!trace_stalls_) return;
     // The DMA's buffers over time (a counter sample where they change). The read-ahead changes with
-    // every burst (150 k samples in a frame with a one-burst read-ahead): command level only.
+    // every burst (75 k samples per run with a one-burst read-ahead): command level only.
     if (dma.limits().write_queue != DmaPort::kUnlimitedWrites)  // unlimited: completions are not tracked
         trace_write_queue_ = trace::LevelCounter(*tracer_, trace_runs_, "write queue", "writes");
     if (tracer_->at(trace::Level::Command))
