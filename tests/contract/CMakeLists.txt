@@ -207,3 +207,6 @@ foreach(case runner tap parallel set_folders diff version)
                    ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ci ${case})
   set_tests_properties(contract.ci.${case} PROPERTIES TIMEOUT 300)
 endforeach()
+
+# --- Honest progress (issue 19): estimates, the progress line, waveform windows. ---
+include(${CMAKE_CURRENT_SOURCE_DIR}/progress_tests.cmake)

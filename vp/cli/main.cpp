@@ -25,7 +25,8 @@ const char* exit_codes =
     "Exit codes:\n"
     "  0  the run ended as expected (firmware exit, or a trap the scenario expects) and all expectations\n"
     "     hold (check/list: input is valid)\n"
-    "  1  an expectation failed (a firmware exit code other than 0 fails unless one names run.exit_code)\n"
+    "  1  an expectation failed (a firmware exit code other than 0 fails unless one names run.exit_code),\n"
+    "     or a --wave window in which the Harris core was never clocked\n"
     "  2  bad input: scenario, option, ELF, image, calibration, trace or replay file, unwritable --out\n"
     "     (the message names file and line)\n"
     "  3  run error: unexpected firmware trap, fatal bus error, time limit reached, an output that\n"
@@ -65,6 +66,9 @@ int sc_main(int argc, char* argv[]) {
                       "trap report; the report keeps them)");
     run_cmd->add_flag("--show-config", run.show_config,
                       "Print the effective configuration (defaults, file, --set) and exit");
+    run_cmd->add_flag("--estimate", run.estimate,
+                      "Print roughly how long the run will take and how much it will write (from the scenario's "
+                      "time limit and the measured speeds in vp/run/run_estimate.cpp), then exit without running");
     run_cmd->add_flag("--tlm-check", run.tlm_check,
                       "Check every TLM-2.0 call against the IEEE 1666-2011 rules (also RVP_TLM_CHECK=1); "
                       "a violation is a simulation error");
