@@ -93,6 +93,20 @@ std::uint32_t f32_mul(std::uint32_t a, std::uint32_t b) {
     return round_pack(sign, product, static_cast<int>(exponent_of(a) + exponent_of(b)) - 300);
 }
 
+std::uint32_t f32_div(std::uint32_t a, std::uint32_t b) {
+    if (is_nan(a) || is_nan(b)) return kCanonicalNan;
+    const std::uint32_t sign = (a ^ b) & kSign;
+    if ((is_inf(a) && is_inf(b)) || (is_zero(a) && is_zero(b))) return kCanonicalNan;
+    if (is_inf(a) || is_zero(b)) return sign | kInf;
+    if (is_zero(a) || is_inf(b)) return sign;
+    // 39 quotient bits (at least 38 significant) and the remainder as a sticky bit: exact rounding.
+    const std::uint64_t ma = fraction_of(a) | 0x800000u, mb = fraction_of(b) | 0x800000u;
+    const std::uint64_t quotient = (ma << 39) / mb;
+    const std::uint64_t sticky = (ma << 39) % mb != 0 ? 1 : 0;
+    return round_pack(sign, (quotient << 1) | sticky,
+                      static_cast<int>(exponent_of(a)) - static_cast<int>(exponent_of(b)) - 40);
+}
+
 std::uint32_t sigma_word(std::uint32_t capacity, std::uint32_t r, std::uint32_t c) {
     if (r > c) std::swap(r, c);
     return capacity + r * capacity - r * (r - 1) / 2 + (c - r);

@@ -42,6 +42,9 @@ constexpr std::uint32_t kCanonicalNan = 0x7FC00000u;
 std::uint32_t f32_add(std::uint32_t a, std::uint32_t b);
 std::uint32_t f32_sub(std::uint32_t a, std::uint32_t b);
 std::uint32_t f32_mul(std::uint32_t a, std::uint32_t b);
+// The association unit's divider (rtl/ekf/verilog/ekf_fp_div.v), the same rules; x / 0 is inf of
+// the sign, 0 / 0 and inf / inf the quiet NaN.
+std::uint32_t f32_div(std::uint32_t a, std::uint32_t b);
 
 // Performs the operation on `store` (store_words(capacity) words). The command must be accepted
 // (refusal() == ""); throws std::invalid_argument otherwise.
