@@ -473,6 +473,30 @@ static int blocking_cell_landmark(const struct ekf_slam* ekf, const float candid
     return -1;
 }
 
+void ekf_slam_set_associator(struct ekf_slam* ekf, struct ekf_slam_associator associator) {
+    ekf->associator = associator;
+}
+
+/* slam.accelerate = association: the unit's rows (the same prediction and innovation the software
+ * path computes), its run, its best landmark. */
+static int associate_in_unit(struct ekf_slam* ekf, const struct ekf_slam_observation* z, int* best, float* best_pi) {
+    struct ekf_slam_association_row* rows = ekf->associator.rows;
+    for (uint32_t i = 0; i < ekf->landmark_count; ++i) {
+        struct measurement_prediction pred;
+        predict_landmark(ekf, i, &pred);
+        memcpy(rows[i].h, pred.h, sizeof rows[i].h);
+        rows[i].skip = (uint32_t)pred.degenerate;
+        innovation(z, &pred, rows[i].nu);
+    }
+    struct ekf_slam_association_result result;
+    if (ekf->associator.run(ekf->associator.context, rows, ekf->capacity, ekf_slam_state_size(ekf), ekf->q_diag,
+                            &result) != 0)
+        return EKF_SLAM_ERR_ENGINE;
+    *best = result.best;
+    *best_pi = result.best_pi;
+    return EKF_SLAM_OK;
+}
+
 static int observation_valid(const struct ekf_slam_observation* z) {
     return isfinite(z->z_r) && isfinite(z->z_alpha) && isfinite(z->z_z) && z->z_r >= 0.0f;
 }
@@ -495,17 +519,22 @@ int ekf_slam_update(struct ekf_slam* ekf, const struct ekf_slam_observation* obs
         /* Steps 1-3 of docs/thesis.md 5.6: Pi_i for every landmark, argmin, ties to the lower index. */
         int best = -1;
         float best_pi = INFINITY;
-        for (uint32_t i = 0; i < ekf->landmark_count; ++i) {
-            struct measurement_prediction pred;
-            predict_landmark(ekf, i, &pred);
-            if (pred.degenerate) continue;
-            float psi[3][3], psi_inv[3][3];
-            innovation_covariance(ekf, i, &pred, psi);
-            if (!invert_symmetric3(psi, psi_inv)) continue;
-            const float pi = mahalanobis(z, &pred, psi_inv);
-            if (pi < best_pi) {
-                best_pi = pi;
-                best = (int)i;
+        if (ekf->associator.run != NULL) {
+            const int status = associate_in_unit(ekf, z, &best, &best_pi);
+            if (status != EKF_SLAM_OK) return status;
+        } else {
+            for (uint32_t i = 0; i < ekf->landmark_count; ++i) {
+                struct measurement_prediction pred;
+                predict_landmark(ekf, i, &pred);
+                if (pred.degenerate) continue;
+                float psi[3][3], psi_inv[3][3];
+                innovation_covariance(ekf, i, &pred, psi);
+                if (!invert_symmetric3(psi, psi_inv)) continue;
+                const float pi = mahalanobis(z, &pred, psi_inv);
+                if (pi < best_pi) {
+                    best_pi = pi;
+                    best = (int)i;
+                }
             }
         }
         if (best >= 0 && best_pi <= new_threshold) {

@@ -53,6 +53,28 @@ struct ekf_slam_engine {
     void* context;
 };
 
+/* The association unit (rtl/ekf/verilog/ekf_assoc.v, slam.accelerate = association): for one
+ * observation the front-end fills one row per landmark with its expected measurement's Jacobian,
+ * the innovation and a skip flag (degenerate prediction); the unit computes Psi from the store's
+ * Sigma blocks, its inverse and Pi for every row, and returns the best and second-best landmark. */
+struct ekf_slam_association_row {
+    float h[3][6];
+    float nu[3];
+    uint32_t skip;
+};
+struct ekf_slam_association_result {
+    int32_t best, second; /* slot, or -1 */
+    float best_pi, second_pi;
+    float best_psi_inv[3][3];
+};
+/* Returns 0, or non-zero when the unit refused or faulted. `capacity` D and `size` n as the engine's. */
+struct ekf_slam_associator {
+    int (*run)(void* context, const struct ekf_slam_association_row* rows, uint32_t capacity, uint32_t size,
+               const float q_diag[3], struct ekf_slam_association_result* result);
+    void* context;
+    struct ekf_slam_association_row* rows; /* EKF_SLAM_MAX_LANDMARKS rows of the caller's */
+};
+
 enum ekf_slam_outcome_kind {
     EKF_SLAM_MATCHED = 0,
     EKF_SLAM_NEW,
@@ -96,6 +118,7 @@ struct ekf_slam {
     struct ekf_slam_stats stats;
     uint32_t updates[EKF_SLAM_MAX_LANDMARKS]; /* Kalman updates per slot, creation excluded */
     uint32_t engine_operations;
+    struct ekf_slam_associator associator; /* run == NULL: association in software */
 };
 
 /* Words of the store for capacity D: D + D (D + 1) / 2. */
@@ -108,6 +131,12 @@ uint32_t ekf_slam_sigma_word(uint32_t capacity, uint32_t r, uint32_t c);
  * EKF_SLAM_OK or EKF_SLAM_ERR_CONFIG with *bad_field (may be NULL) naming the field. */
 int ekf_slam_init(struct ekf_slam* ekf, const struct ekf_slam_config* config, uint32_t* store,
                   struct ekf_slam_engine engine, const char** bad_field);
+
+/* Hands the association of every later update to `associator` (run == NULL: back to software). The
+ * decisions and the state stay those of the software path: the unit's arithmetic is the same
+ * operation order in float32 (rtl/ekf/README.md), and the Kalman update recomputes the chosen
+ * landmark's Psi^-1 in software as before. */
+void ekf_slam_set_associator(struct ekf_slam* ekf, struct ekf_slam_associator associator);
 
 /* Motion update with the odometry increment (docs/thesis.md 5.5). */
 int ekf_slam_predict(struct ekf_slam* ekf, float u_r, float u_beta);

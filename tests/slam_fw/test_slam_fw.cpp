@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "rtl/ekf/ref/ekf_assoc_ref.h"
 #include "rtl/ekf/ref/ekf_engine_ref.h"
 #include "rtl/ekf/ref/camera_measurement.h"
 #include "rtl/ekf/ref/ekf.h"
@@ -98,15 +99,56 @@ OutcomeKind reference_kind(std::uint32_t kind) {
     }
 }
 
+// The association unit's model (rtl/ekf/ref/ekf_assoc_ref.h, bit-exact with the RTL) as the
+// firmware's associator, on the engine's store.
+struct ModelAssociator {
+    const std::vector<std::uint32_t>* store = nullptr;
+    std::vector<ekf_slam_association_row> rows = std::vector<ekf_slam_association_row>(EKF_SLAM_MAX_LANDMARKS);
+    std::uint64_t runs = 0, ideal_cycles = 0, with_second = 0;
+
+    static int run(void* context, const ekf_slam_association_row* rows, std::uint32_t capacity, std::uint32_t size,
+                   const float q_diag[3], ekf_slam_association_result* result) {
+        auto* self = static_cast<ModelAssociator*>(context);
+        AssocCommand cmd;
+        cmd.capacity = capacity;
+        cmd.size = size;
+        for (int k = 0; k < 3; ++k) cmd.q[k] = bits(q_diag[k]);
+        for (std::uint32_t i = 0; i < (size - 3) / 3; ++i) {
+            AssocRow row;
+            std::memcpy(row.h, rows[i].h, sizeof row.h);
+            std::memcpy(row.nu, rows[i].nu, sizeof row.nu);
+            row.skip = rows[i].skip != 0;
+            cmd.rows.push_back(row);
+        }
+        if (!assoc_refusal(cmd).empty()) {
+            ADD_FAILURE() << "association unit refused: " << assoc_refusal(cmd);
+            return 1;
+        }
+        const AssocResult r = associate(cmd, self->store->data());
+        result->best = r.best_slot == kAssocNone ? -1 : static_cast<std::int32_t>(r.best_slot);
+        result->second = r.second_slot == kAssocNone ? -1 : static_cast<std::int32_t>(r.second_slot);
+        std::memcpy(&result->best_pi, &r.best_pi, sizeof(float));
+        std::memcpy(&result->second_pi, &r.second_pi, sizeof(float));
+        std::memcpy(result->best_psi_inv, r.best_psi_inv, sizeof result->best_psi_inv);
+        ++self->runs;
+        self->with_second += r.second_slot != kAssocNone;
+        self->ideal_cycles += assoc_ideal_cycles(cmd);
+        return 0;
+    }
+};
+
 // Firmware front-end and reference side by side.
 class Pair {
 public:
-    explicit Pair(const EkfParams& params) : params_(float_exact(params)), ref_(params_) {
+    // accelerate: association by the unit's model (slam.accelerate = association).
+    explicit Pair(const EkfParams& params, bool accelerate = false) : params_(float_exact(params)), ref_(params_) {
         const ekf_slam_config config = firmware_config(params_);
         engine_.store.assign(ekf_slam_store_words(3u + 3u * config.max_landmarks), 0xDEADBEEFu);
         const char* bad = nullptr;
         const int status = ekf_slam_init(&fw_, &config, engine_.store.data(), {&ModelEngine::run, &engine_}, &bad);
         EXPECT_EQ(status, EKF_SLAM_OK) << (bad ? bad : "");
+        associator_.store = &engine_.store;
+        if (accelerate) ekf_slam_set_associator(&fw_, {&ModelAssociator::run, &associator_, associator_.rows.data()});
     }
 
     void predict(float u_r, float u_beta) {
@@ -179,12 +221,14 @@ public:
     const ekf_slam& fw() const { return fw_; }
     const Ekf<float>& ref() const { return ref_; }
     const ModelEngine& engine() const { return engine_; }
+    const ModelAssociator& associator() const { return associator_; }
     std::uint64_t outcomes() const { return outcomes_; }
 
 private:
     EkfParams params_;
     Ekf<float> ref_;
     ModelEngine engine_;
+    ModelAssociator associator_;
     ekf_slam fw_{};
     std::uint32_t matched_per_slot_[EKF_SLAM_MAX_LANDMARKS] = {};
     std::uint64_t outcomes_ = 0;
@@ -202,14 +246,16 @@ struct RunSummary {
     std::uint64_t outcomes = 0;
     int landmarks = 0;
     UpdateStats stats;
+    std::uint64_t unit_runs = 0, unit_cycles = 0, unit_with_second = 0;
 };
 
 // A seeded loop of `steps` keyframes round a textured square room (the robot circles and comes back
 // to its start: re-observations and loop closure), compared after every keyframe.
-RunSummary run_loop(const EkfParams& params, std::uint32_t seed, int steps, int per_wall, double step_mm) {
+RunSummary run_loop(const EkfParams& params, std::uint32_t seed, int steps, int per_wall, double step_mm,
+                    bool accelerate = false) {
     const auto world = test::room_landmarks({0, 1000, 0}, 2600, per_wall, 450, seed);
     test::SlamSimulator sim(world, float_exact(params), seed + 17u);
-    Pair pair(params);
+    Pair pair(params, accelerate);
     RunSummary sum;
     sum.outcome_differences += pair.update(to_float(sim.observe(nullptr)));
     sum.state_differences += pair.state_differences();
@@ -225,6 +271,9 @@ RunSummary run_loop(const EkfParams& params, std::uint32_t seed, int steps, int 
     sum.outcomes = pair.outcomes();
     sum.landmarks = pair.ref().landmark_count();
     sum.stats = pair.ref().stats();
+    sum.unit_runs = pair.associator().runs;
+    sum.unit_cycles = pair.associator().ideal_cycles;
+    sum.unit_with_second = pair.associator().with_second;
     std::printf(
         "loop %s seed %u: %llu observations, %d landmarks, matched %llu new %llu ambiguous %llu cell %llu "
         "full %llu degenerate %llu; engine %llu ops, %llu ideal cycles; differences %llu state, %d outcomes\n",
@@ -250,6 +299,24 @@ TEST_P(SlamFrontEnd, SimulatedLoopsEqualReferenceBitForBit) {
         EXPECT_GT(s.stats.matched, 500u) << "seed " << seed;
         EXPECT_GE(s.landmarks, 15) << "seed " << seed;
         EXPECT_EQ(s.stats.dropped_full, 0u);
+    }
+}
+
+// slam.accelerate = association: the unit's model decides every association; decisions (kind,
+// landmark, Pi bits) and the whole state must stay those of the reference, i.e. of the software path.
+TEST_P(SlamFrontEnd, AcceleratedAssociationEqualsReferenceBitForBit) {
+    EkfParams params;
+    params.parametrisation = GetParam();
+    for (std::uint32_t seed : {3u, 11u}) {
+        const RunSummary s = run_loop(params, seed, 160, 8, 40.0, true);
+        EXPECT_EQ(s.state_differences, 0u) << "seed " << seed;
+        EXPECT_EQ(s.outcome_differences, 0) << "seed " << seed;
+        EXPECT_GT(s.stats.matched, 500u) << "seed " << seed;
+        EXPECT_EQ(s.unit_runs, s.outcomes);  // one run per observation
+        EXPECT_GT(s.unit_with_second, s.unit_runs / 2) << "seed " << seed;
+        std::printf("association unit: %llu runs, %llu ideal cycles (%.1f us per observation at 100 MHz)\n",
+                    (unsigned long long)s.unit_runs, (unsigned long long)s.unit_cycles,
+                    s.unit_runs ? 1e-2 * double(s.unit_cycles) / double(s.unit_runs) : 0.0);
     }
 }
 
