@@ -163,11 +163,14 @@ module ekf_assoc #(
     wire accept_cmd = start && !busy && cmd_ok;
     reg [15:0] cap = 16'd3;
     reg [6:0]  landmarks = 7'd0;
+    /* verilator lint_off UNUSEDSIGNAL */  // at most MAX_LANDMARKS (checked by cmd_ok)
+    wire [9:0] landmarks_in = (cmd_size[9:0] - 10'd3) / 10'd3;
+    /* verilator lint_on UNUSEDSIGNAL */
     reg [31:0] q_reg [0:2];
     integer ci;
     always @(posedge clk) if (accept_cmd) begin
         cap <= cmd_capacity[15:0];
-        landmarks <= 7'((cmd_size[9:0] - 10'd3) / 10'd3);
+        landmarks <= landmarks_in[6:0];
         for (ci = 0; ci < 3; ci = ci + 1) q_reg[ci] <= cmd_q[ci * 32 +: 32];
     end
 
@@ -405,7 +408,9 @@ module ekf_assoc #(
     assign stall = busy && ((state == ST_ROBOT && busy_clocks == 2'd2 && fifo_count == 5'd0) ||
                             (state == ST_LOAD && load_word == 5'd22 && load_pop != 4'd15));
     wire pi_ok = invertible && !t_reg[21][0];
-    wire [31:0] pi = r_reg[6'(R_PI - 64)];
+    // Temporaries of Pi and Psi^-1 (R_PI, R_INV) in r_reg.
+    localparam [5:0] PI_INDEX = 6'd41, INV_INDEX = 6'd32;
+    wire [31:0] pi = r_reg[PI_INDEX];
 
     integer ri;
     always @(posedge clk) begin
@@ -475,7 +480,7 @@ module ekf_assoc #(
                                     second_pi <= best_pi;
                                     best_slot <= {25'd0, slot};
                                     best_pi <= pi;
-                                    for (ri = 0; ri < 6; ri = ri + 1) best_inv[ri] <= r_reg[6'(R_INV - 64 + ri)];
+                                    for (ri = 0; ri < 6; ri = ri + 1) best_inv[ri] <= r_reg[INV_INDEX + ri[5:0]];
                                 end else if (pi_ok && less_than(pi, second_pi)) begin
                                     second_slot <= {25'd0, slot};
                                     second_pi <= pi;
