@@ -84,3 +84,48 @@ uint32_t rvp_ekf_engine_last_stall_cycles(void) { return last_stall_cycles; }
 uint32_t rvp_ekf_engine_error_addr(void) { return ekf_read(EKF_ERROR_ADDR); }
 uint64_t rvp_ekf_engine_total_cycles(void) { return total_cycles; }
 uint64_t rvp_ekf_engine_wfi_ns(void) { return wfi_ns; }
+
+/* The association unit's path lives in DDR2: bram is full, and the thesis SoC never runs it. */
+RVP_DDR2_CODE void rvp_ekf_assoc_load_row(uint32_t slot, const float h[3][6], const float nu[3], bool skip) {
+    const uint32_t m_cols = (EKF_M10 - EKF_M00) / 4u;
+    for (uint32_t r = 0; r < 3u; ++r)
+        for (uint32_t c = 0; c < m_cols; ++c) ekf_write(EKF_M00 + 4u * (r * m_cols + c), float_bits(h[r][c]));
+    for (uint32_t i = 0; i < 3u; ++i) ekf_write(EKF_NU0 + 4u * i, float_bits(nu[i]));
+    ekf_write(EKF_ASSOC_LOAD, slot | (skip ? EKF_ASSOC_LOAD_SKIP_MASK : 0u));
+}
+
+static float bits_float(uint32_t bits) {
+    float value;
+    memcpy(&value, &bits, sizeof value);
+    return value;
+}
+
+RVP_DDR2_CODE int rvp_ekf_assoc_run(uint32_t size, const float q[3], rvp_ekf_assoc_result* out) {
+    if (ekf_read(EKF_STATUS) & EKF_STATUS_BUSY_MASK) return -2;
+    ekf_write(EKF_OP, RVP_EKF_OP_ASSOCIATE);
+    ekf_write(EKF_SIZE, size);
+    for (uint32_t i = 0; i < 3u; ++i) ekf_write(EKF_ASSOC_Q0 + 4u * i, float_bits(q[i]));
+    op_ended = false;
+    op_failed = false;
+    ekf_write(EKF_CTRL, EKF_CTRL_IRQ_ENABLE_MASK | EKF_CTRL_START_MASK);
+    for (;;) {
+        rvp_interrupts_disable();
+        if (op_ended) break;
+        const uint64_t asleep = rvp_simctl_time_ns();
+        rvp_wait_for_interrupt();
+        wfi_ns += rvp_simctl_time_ns() - asleep;
+        rvp_interrupts_enable();
+    }
+    rvp_interrupts_enable();
+    last_cycles = ekf_read(EKF_CYCLES);
+    last_stall_cycles = ekf_read(EKF_STALL_CYCLES);
+    total_cycles += last_cycles;
+    if (op_failed) return -1;
+    out->best = (int32_t)ekf_read(EKF_ASSOC_BEST);
+    out->second = (int32_t)ekf_read(EKF_ASSOC_SECOND);
+    out->best_pi = bits_float(ekf_read(EKF_ASSOC_BEST_PI));
+    out->second_pi = bits_float(ekf_read(EKF_ASSOC_SECOND_PI));
+    for (uint32_t k = 0; k < 9u; ++k)
+        out->best_psi_inv[k / 3u][k % 3u] = bits_float(ekf_read(EKF_ASSOC_PSI_INV00 + 4u * k));
+    return 0;
+}

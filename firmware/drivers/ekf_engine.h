@@ -14,6 +14,7 @@
 #define RVP_EKF_OP_PREDICT 0u
 #define RVP_EKF_OP_ADD_LANDMARK 1u
 #define RVP_EKF_OP_UPDATE 2u
+#define RVP_EKF_OP_ASSOCIATE 3u /* the association unit beside the engine (rtl/ekf/README.md) */
 
 /* One operation's operands, float coefficients as the registers take their bit patterns. */
 typedef struct {
@@ -36,6 +37,21 @@ int rvp_ekf_engine_run(const rvp_ekf_engine_op* op);
 
 /* The PLIC handler body: acknowledges DONE / ERROR. */
 void rvp_ekf_engine_on_interrupt(void);
+
+/* The association unit (slam.accelerate = association). Row `slot` of its table: the landmark's
+ * Jacobian h, innovation nu, skip = degenerate prediction (through M, NU and ASSOC_LOAD). */
+void rvp_ekf_assoc_load_row(uint32_t slot, const float h[3][6], const float nu[3], bool skip);
+
+typedef struct {
+    int32_t best, second; /* slot, or -1 */
+    float best_pi, second_pi;
+    float best_psi_inv[3][3];
+} rvp_ekf_assoc_result;
+
+/* Runs ASSOCIATE over the landmarks of state size `size` (rows 0 .. (size - 3) / 3 - 1 loaded) with
+ * the Q diagonal `q`, sleeping in WFI like rvp_ekf_engine_run; returns 0 with `out` filled, -1 on
+ * ERROR, -2 when the engine was busy. Its CYCLES count in rvp_ekf_engine_total_cycles. */
+int rvp_ekf_assoc_run(uint32_t size, const float q[3], rvp_ekf_assoc_result* out);
 
 uint32_t rvp_ekf_engine_last_cycles(void);       /* CYCLES of the last operation */
 uint32_t rvp_ekf_engine_last_stall_cycles(void); /* STALL_CYCLES of the last operation */

@@ -7,6 +7,13 @@
 #include <math.h>
 #include <string.h>
 
+/* The accelerated path's code lives in DDR2 on the robot: bram is full (firmware/common/rvp_firmware.ld). */
+#if defined(__riscv)
+#define ACCELERATED_PATH __attribute__((section(".rvp_ddr2_text"), noinline))
+#else
+#define ACCELERATED_PATH
+#endif
+
 #define EKF_PI ((float)3.14159265358979323846)
 #define SINGULAR_RADIUS_MM ((float)1e-3)     /* kSingularRadiusMm<float> */
 #define DEGENERATE_DISTANCE_MM ((float)1e-3) /* kDegenerateDistanceMm<float> */
@@ -479,18 +486,24 @@ void ekf_slam_set_associator(struct ekf_slam* ekf, struct ekf_slam_associator as
 
 /* slam.accelerate = association: the unit's rows (the same prediction and innovation the software
  * path computes), its run, its best landmark. */
-static int associate_in_unit(struct ekf_slam* ekf, const struct ekf_slam_observation* z, int* best, float* best_pi) {
-    struct ekf_slam_association_row* rows = ekf->associator.rows;
+ACCELERATED_PATH static int associate_in_unit(struct ekf_slam* ekf, const struct ekf_slam_observation* z, int* best,
+                                              float* best_pi) {
     for (uint32_t i = 0; i < ekf->landmark_count; ++i) {
         struct measurement_prediction pred;
-        predict_landmark(ekf, i, &pred);
-        memcpy(rows[i].h, pred.h, sizeof rows[i].h);
-        rows[i].skip = (uint32_t)pred.degenerate;
-        innovation(z, &pred, rows[i].nu);
+        struct ekf_slam_association_row row;
+        /* predict_landmark's body: a second call site would stop GCC inlining it into the software loop. */
+        float pose[3], landmark[3];
+        current_pose(ekf, pose);
+        current_landmark(ekf, i, landmark);
+        predict_measurement(pose, landmark, ekf->config.parametrisation, &pred);
+        memcpy(row.h, pred.h, sizeof row.h);
+        row.skip = (uint32_t)pred.degenerate;
+        innovation(z, &pred, row.nu);
+        ekf->associator.load_row(ekf->associator.context, i, &row);
     }
     struct ekf_slam_association_result result;
-    if (ekf->associator.run(ekf->associator.context, rows, ekf->capacity, ekf_slam_state_size(ekf), ekf->q_diag,
-                            &result) != 0)
+    if (ekf->associator.run(ekf->associator.context, ekf->capacity, ekf_slam_state_size(ekf), ekf->q_diag, &result) !=
+        0)
         return EKF_SLAM_ERR_ENGINE;
     *best = result.best;
     *best_pi = result.best_pi;

@@ -67,12 +67,13 @@ struct ekf_slam_association_result {
     float best_pi, second_pi;
     float best_psi_inv[3][3];
 };
-/* Returns 0, or non-zero when the unit refused or faulted. `capacity` D and `size` n as the engine's. */
+/* load_row: row `slot` of the unit's table. run: ASSOCIATE over the landmarks of state size n = `size`
+ * (capacity D as the engine's); returns 0, or non-zero when the unit refused or faulted. */
 struct ekf_slam_associator {
-    int (*run)(void* context, const struct ekf_slam_association_row* rows, uint32_t capacity, uint32_t size,
-               const float q_diag[3], struct ekf_slam_association_result* result);
+    void (*load_row)(void* context, uint32_t slot, const struct ekf_slam_association_row* row);
+    int (*run)(void* context, uint32_t capacity, uint32_t size, const float q_diag[3],
+               struct ekf_slam_association_result* result);
     void* context;
-    struct ekf_slam_association_row* rows; /* EKF_SLAM_MAX_LANDMARKS rows of the caller's */
 };
 
 enum ekf_slam_outcome_kind {

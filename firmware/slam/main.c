@@ -171,6 +171,28 @@ static int engine_backend(void* context, const struct ekf_slam_engine_command* c
     return result;
 }
 
+/* slam.accelerate = association: the front-end's rows to the unit's table, ASSOCIATE, its result. */
+RVP_DDR2_CODE static void unit_load_row(void* context, uint32_t slot, const struct ekf_slam_association_row* row) {
+    (void)context;
+    rvp_ekf_assoc_load_row(slot, row->h, row->nu, row->skip != 0);
+}
+
+RVP_DDR2_CODE static int unit_associate(void* context, uint32_t capacity, uint32_t size, const float q_diag[3],
+                                        struct ekf_slam_association_result* result) {
+    (void)context;
+    if (capacity != slam_report.state_capacity) return -1;
+    rvp_ekf_assoc_result r;
+    const int status = rvp_ekf_assoc_run(size, q_diag, &r);
+    keyframe_engine_cycles += rvp_ekf_engine_last_cycles();
+    if (status != 0) return status;
+    result->best = r.best;
+    result->second = r.second;
+    result->best_pi = r.best_pi;
+    result->second_pi = r.second_pi;
+    memcpy(result->best_psi_inv, r.best_psi_inv, sizeof result->best_psi_inv);
+    return 0;
+}
+
 static int check_params(const struct slam_params* p) {
     if (p->magic != SLAM_PARAMS_MAGIC) return -1;
     if (p->width == 0 || p->width > MAX_WIDTH || p->height == 0 || p->height > MAX_HEIGHT) return -2;
@@ -179,6 +201,7 @@ static int check_params(const struct slam_params* p) {
     if (!(p->keyframe_distance_mm >= 0.0f) || !(p->keyframe_angle_rad >= 0.0f)) return -5;
     if (p->undistort_iterations == 0 || p->undistort_iterations > 1000u) return -6;
     if (p->harris_subpixel > RVP_HARRIS_SUBPIXEL_CENTROID) return -9;
+    if (p->accelerate > SLAM_ACCELERATE_ASSOCIATION) return -10;
     int32_t which = 0;
     if (stereo_match_validate(&p->matcher, &which) != STEREO_OK) return -100 - which;
     return 0;
@@ -217,6 +240,8 @@ static void set_up_ekf(void) {
     }
     if (rvp_ekf_engine_init((uintptr_t)store, capacity, 1) != 0)
         fail(SLAM_ERR_ENGINE, 0, "cannot attach the EKF engine interrupt");
+    if (p->accelerate == SLAM_ACCELERATE_ASSOCIATION)
+        ekf_slam_set_associator(&ekf, (struct ekf_slam_associator){unit_load_row, unit_associate, NULL});
 }
 
 static int set_up_devices(void) {

@@ -52,7 +52,11 @@ struct slam_params {
     uint64_t stop_after_ns;   /* exit 0 at the first keyframe decision after this simulated time (0: never) */
     uint32_t monitor;         /* 1: draw the DVI monitor picture (CH7301C + scan-out); 0: no DVI at all */
     uint32_t harris_subpixel; /* harris.subpixel: enum rvp_harris_subpixel_mode (0 = off, the thesis) */
+    uint32_t accelerate;      /* slam.accelerate: enum slam_accelerate (0 = none, the thesis) */
 };
+
+/* What the firmware hands to hardware (slam.accelerate). */
+enum slam_accelerate { SLAM_ACCELERATE_NONE = 0, SLAM_ACCELERATE_ASSOCIATION = 1 };
 
 /* One keyframe. Times are simulated ns (simctl TIME) when the step finished. */
 struct slam_frame_record {
@@ -122,7 +126,7 @@ enum slam_error {
  * (the matcher's host-only double test) the nested stereo structs are larger; nothing is exchanged
  * then and no side checks. */
 #define SLAM_SHARED_LAYOUT(SIZE, OFFSET)              \
-    SIZE(slam_params, 328)                            \
+    SIZE(slam_params, 336)                            \
     OFFSET(slam_params, magic, 0)                     \
     OFFSET(slam_params, keyframes, 4)                 \
     OFFSET(slam_params, keyframe_distance_mm, 8)      \
@@ -158,6 +162,7 @@ enum slam_error {
     OFFSET(slam_params, stop_after_ns, 312)           \
     OFFSET(slam_params, monitor, 320)                 \
     OFFSET(slam_params, harris_subpixel, 324)         \
+    OFFSET(slam_params, accelerate, 328)              \
     SIZE(slam_frame_record, 160)                      \
     OFFSET(slam_frame_record, left_frame, 0)          \
     OFFSET(slam_frame_record, right_frame, 4)         \

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "rtl/ekf/rtl_model/ekf_assoc_rtl.h"
 #include "rtl/ekf/rtl_model/ekf_rtl.h"
 
 namespace rvp::ekf {
@@ -19,6 +20,24 @@ public:
     const char* name() const override { return "verilated ekf_engine"; }
 
     Outcome run(const EngineCommand& cmd, std::uint64_t store_address, sc_core::sc_time period) override {
+        port_.begin(cmd.capacity, store_traffic(cmd), store_address);
+        rtl_.start(cmd);
+        return clock(rtl_, period);
+    }
+
+    Outcome associate(const AssocCommand& cmd, std::uint64_t store_address, sc_core::sc_time period,
+                      AssocResult& result) override {
+        port_.begin(cmd.capacity, assoc_store_traffic(cmd), store_address);
+        assoc_.start(cmd);
+        const Outcome out = clock(assoc_, period);
+        result = assoc_.result();
+        return out;
+    }
+
+private:
+    // Clocks `unit` (EkfRtl or EkfAssocRtl) against the port until it is done, in batches.
+    template <typename Unit>
+    Outcome clock(Unit& unit, sc_core::sc_time period) {
         Outcome out;
         // While the DMA is held up by a full memory queue the engine stands still: whole clocks.
         auto charge_block = [&](const sc_core::sc_time& blocked) {
@@ -28,8 +47,6 @@ public:
             out.cycles += clocks;
             out.stall_cycles += clocks;
         };
-        port_.begin(cmd, store_address);
-        rtl_.start(cmd);
         while (!run_.stopped()) {
             const std::uint64_t safe = port_.safe_clocks(kBatchClocks);
             EkfRtlBatch batch;
@@ -43,9 +60,9 @@ public:
                 const std::uint64_t clocks = clocks_in(waited, period);
                 if (clocks == 0) continue;
                 wait(period * static_cast<double>(clocks) - waited);
-                batch = rtl_.run(clocks, port_);
+                batch = unit.run(clocks, port_);
             } else {
-                batch = rtl_.run(safe, port_);
+                batch = unit.run(safe, port_);
                 if (batch.cycles) wait(period * static_cast<double>(batch.cycles));
             }
             out.cycles += batch.cycles;
@@ -57,8 +74,8 @@ public:
         return out;
     }
 
-private:
     EkfRtl rtl_;
+    EkfAssocRtl assoc_;
     StorePort& port_;
     RunControl& run_;
 };
@@ -79,6 +96,15 @@ public:
         return {cycles, 0};
     }
 
+    Outcome associate(const AssocCommand& cmd, std::uint64_t store_address, sc_core::sc_time period,
+                      AssocResult& result) override {
+        const std::uint64_t cycles = assoc_ideal_cycles(cmd);
+        wait(period * static_cast<double>(cycles));
+        if (run_.stopped()) return {};
+        result = ekf::associate(cmd, words_.data() + store_address / 4);
+        return {cycles, 0};
+    }
+
 private:
     std::vector<std::uint32_t>& words_;
     RunControl& run_;
@@ -90,30 +116,41 @@ public:
     const char* name() const override { return "ekf engine C++ model"; }
 
     Outcome run(const EngineCommand& cmd, std::uint64_t store_address, sc_core::sc_time period) override {
+        return timed(cmd.capacity, store_traffic(cmd), ideal_cycles(cmd), store_address, period,
+                     [&] { execute(cmd, scratch_.data()); });
+    }
+
+    Outcome associate(const AssocCommand& cmd, std::uint64_t store_address, sc_core::sc_time period,
+                      AssocResult& result) override {
+        return timed(cmd.capacity, assoc_store_traffic(cmd), assoc_ideal_cycles(cmd), store_address, period,
+                     [&] { result = ekf::associate(cmd, scratch_.data()); });
+    }
+
+private:
+    // Reads the words of `traffic` through the debug path, computes, then sends the same traffic
+    // through the DMA, timed: the arbiter sees it and the writes carry the results.
+    template <typename Compute>
+    Outcome timed(std::uint32_t capacity, const std::vector<StoreSpan>& traffic, std::uint64_t ideal,
+                  std::uint64_t store_address, sc_core::sc_time period, Compute compute) {
         const sc_core::sc_time start = sc_core::sc_time_stamp();
-        const std::uint64_t ideal = ideal_cycles(cmd);
-        const std::vector<StoreSpan> traffic = store_traffic(cmd);
-        // The words the operation reads, through the debug path; execute() touches no others.
-        scratch_.resize(store_words(cmd.capacity));
+        scratch_.resize(store_words(capacity));
         for (const StoreSpan& span : traffic)
             if (!span.write &&
                 !link_.debug(tlm::TLM_READ_COMMAND, store_address + 4ull * span.first_word,
                              reinterpret_cast<std::uint8_t*>(scratch_.data() + span.first_word), 4 * span.words))
                 return {};
-        execute(cmd, scratch_.data());
-        // The same traffic through the DMA, timed: the arbiter sees it and the writes carry the results.
-        port_.replay(cmd, store_address, scratch_);
+        compute();
+        port_.replay(capacity, traffic, store_address, scratch_);
         if (run_.stopped()) return {};
         // The later of compute (from the first word's arrival: the pipeline cannot start before)
         // and memory, on a clock edge.
-        const std::uint64_t compute = clocks_in(port_.first_data() - start, period) + ideal;
+        const std::uint64_t compute_clocks = clocks_in(port_.first_data() - start, period) + ideal;
         const std::uint64_t memory = clocks_in(sc_core::sc_time_stamp() - start, period);
-        const std::uint64_t cycles = std::max(compute, memory);
+        const std::uint64_t cycles = std::max(compute_clocks, memory);
         wait(start + period * static_cast<double>(cycles) - sc_core::sc_time_stamp());
         return {cycles, cycles - ideal};
     }
 
-private:
     Ddr2StorePort& port_;
     DmaLink& link_;
     RunControl& run_;

@@ -14,6 +14,7 @@
 
 #include "core/run_control.h"
 #include "models/ekf/ekf_store_port.h"
+#include "rtl/ekf/ref/ekf_assoc_ref.h"
 #include "rtl/ekf/ref/ekf_engine_ref.h"
 
 namespace rvp::ekf {
@@ -28,6 +29,10 @@ public:
     // Runs `cmd` (accepted by refusal()) on the store at `store_address` (the port's addressing),
     // advancing SystemC time: call from an SC_THREAD. Returns early when the run stops.
     virtual Outcome run(const EngineCommand& cmd, std::uint64_t store_address, sc_core::sc_time period) = 0;
+    // The association unit beside the engine (OP 3 ASSOCIATE, accepted by assoc_refusal()), on the
+    // same store and port, the same way: the Verilated unit, or associate() and assoc_ideal_cycles().
+    virtual Outcome associate(const AssocCommand& cmd, std::uint64_t store_address, sc_core::sc_time period,
+                              AssocResult& result) = 0;
 };
 
 // Clocks per batch: SystemC time advances once per batch (at 100 MHz, 5.12 us).

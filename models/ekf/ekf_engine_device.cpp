@@ -17,7 +17,9 @@ namespace {
 #include "models/common/register_fields.inc"
 #undef RVP_REGS_FILE
 
-constexpr const char* kOpNames[] = {"predict", "add_landmark", "update"};
+constexpr const char* kOpNames[] = {"predict", "add_landmark", "update", "associate"};
+constexpr std::uint32_t kOpCount = 4;
+constexpr std::uint32_t kOpAssociate = 3;
 constexpr std::uint64_t kRamb36Bits = 32768;  // data bits of one Virtex-5 RAMB36 (1K x 32)
 
 std::uint64_t store_bytes(std::uint32_t capacity) { return 4ull * ekf::store_words(capacity); }
@@ -28,7 +30,7 @@ bool inside(std::uint64_t address, std::uint64_t bytes, std::uint64_t base, std:
 }  // namespace
 
 nlohmann::ordered_json EkfOperation::to_json() const {
-    return {{"op", op < 3 ? kOpNames[op] : "?"},
+    return {{"op", op < kOpCount ? kOpNames[op] : "?"},
             {"n", n},
             {"slot", slot},
             {"start_s", start.to_seconds()},
@@ -141,6 +143,7 @@ EkfEngine::EkfEngine(sc_core::sc_module_name name, const config::Section& cfg, R
         [this] { return (busy_ ? STATUS_BUSY : 0u) | (done_ ? STATUS_DONE : 0u) | (error_ ? STATUS_ERROR : 0u); },
         RegisterBank::side_effect_free);
     registers.on_write(STATUS, [this](std::uint32_t v) { status_write(v); });
+    registers.on_write(ASSOC_LOAD, [this](std::uint32_t v) { load_association_row(v); });
     // The firmware finds the scenario's store layout until it writes its own.
     registers.set_reset(CAPACITY, capacity);
 
@@ -213,6 +216,47 @@ ekf::EngineCommand EkfEngine::latch_command() {
     return cmd;
 }
 
+void EkfEngine::load_association_row(std::uint32_t value) {
+    registers.value(ASSOC_LOAD) = value;
+    const std::uint32_t row = value & ASSOC_LOAD_ROW;
+    if (row >= ekf::kAssocMaxLandmarks) {
+        log::warning(name(), fmt::format("ASSOC_LOAD row {} is outside the unit's {} table rows: ignored", row,
+                                         ekf::kAssocMaxLandmarks));
+        return;
+    }
+    ekf::AssocRow& r = assoc_table_[row];
+    for (std::uint32_t k = 0; k < 3; ++k) {
+        for (std::uint32_t c = 0; c < 6; ++c) r.h[k][c] = registers.value(M00 + 4 * (6 * k + c));
+        r.nu[k] = registers.value(NU0 + 4 * k);
+    }
+    r.skip = (value & ASSOC_LOAD_SKIP) != 0;
+}
+
+bool EkfEngine::run_association(const ekf::EngineCommand& engine_cmd, std::uint64_t store_address,
+                                EkfOperation& record) {
+    ekf::AssocCommand cmd;
+    cmd.capacity = engine_cmd.capacity;
+    cmd.size = engine_cmd.size;
+    for (std::uint32_t k = 0; k < 3; ++k) cmd.q[k] = registers.value(ASSOC_Q0 + 4 * k);
+    if (const std::string why = ekf::assoc_refusal(cmd); !why.empty()) {
+        refuse("ASSOCIATE: " + why);
+        return false;
+    }
+    cmd.rows.assign(assoc_table_.begin(), assoc_table_.begin() + (cmd.size - 3) / 3);
+    ekf::AssocResult result;
+    const ekf::EkfBackend::Outcome outcome = backend_->associate(cmd, store_address, period_, result);
+    record.cycles = outcome.cycles;
+    record.stall_cycles = outcome.stall_cycles;
+    registers.value(ASSOC_BEST) = result.best_slot;
+    registers.value(ASSOC_BEST_PI) = result.best_pi;
+    registers.value(ASSOC_SECOND) = result.second_slot;
+    registers.value(ASSOC_SECOND_PI) = result.second_pi;
+    for (std::uint32_t k = 0; k < 3; ++k)
+        for (std::uint32_t b = 0; b < 3; ++b)
+            registers.value(ASSOC_PSI_INV00 + 4 * (3 * k + b)) = result.best_psi_inv[k][b];
+    return true;
+}
+
 // --- operations ------------------------------------------------------------------------------------
 
 void EkfEngine::sequencer() {
@@ -223,7 +267,8 @@ void EkfEngine::sequencer() {
         // Registers are read once, at START: writes during the operation apply to the next one.
         const ekf::EngineCommand cmd = latch_command();
         const std::uint32_t state_addr = registers.value(STATE_ADDR);
-        if (const std::string why = ekf::refusal(cmd); !why.empty()) {
+        const bool associate = static_cast<std::uint32_t>(cmd.op) == kOpAssociate;
+        if (const std::string why = ekf::refusal(cmd); !why.empty() && !associate) {
             refuse(why);
             continue;
         }
@@ -252,19 +297,26 @@ void EkfEngine::sequencer() {
         const std::uint64_t store_address = sigma_in_bram_ ? state_addr - bram_base_ : state_addr;
         link_.state_addr = state_addr;
         draining_ = true;
-        const ekf::EkfBackend::Outcome outcome = backend_->run(cmd, store_address, period_);
+        if (associate) {
+            if (!run_association(cmd, store_address, record)) {
+                draining_ = false;
+                continue;
+            }
+        } else {
+            const ekf::EkfBackend::Outcome outcome = backend_->run(cmd, store_address, period_);
+            record.cycles = outcome.cycles;
+            record.stall_cycles = outcome.stall_cycles;
+        }
         draining_ = false;
         host_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - host_start).count();
         if (run_.stopped() || epoch != epoch_) continue;
         record.done = sc_core::sc_time_stamp();
-        record.cycles = outcome.cycles;
-        record.stall_cycles = outcome.stall_cycles;
-        registers.value(CYCLES) = static_cast<std::uint32_t>(std::min<std::uint64_t>(outcome.cycles, 0xffffffffu));
+        registers.value(CYCLES) = static_cast<std::uint32_t>(std::min<std::uint64_t>(record.cycles, 0xffffffffu));
         registers.value(STALL_CYCLES) =
-            static_cast<std::uint32_t>(std::min<std::uint64_t>(outcome.stall_cycles, 0xffffffffu));
+            static_cast<std::uint32_t>(std::min<std::uint64_t>(record.stall_cycles, 0xffffffffu));
         operations_.push_back(record);
         if (tracer_)
-            tracer_->span(trace_track_, record.op < 3 ? kOpNames[record.op] : "?", record.start, record.done)
+            tracer_->span(trace_track_, record.op < kOpCount ? kOpNames[record.op] : "?", record.start, record.done)
                 .arg("n", record.n)
                 .arg("slot", record.slot)
                 .arg("cycles", record.cycles)
@@ -337,7 +389,7 @@ nlohmann::ordered_json EkfEngine::metrics() const {
         sc_core::sc_time time;
         std::map<std::uint32_t, SizeStats> by_size;
     };
-    OpStats per_op[3];
+    OpStats per_op[kOpCount];
     sc_core::sc_time busy;
     for (const EkfOperation& o : operations_) {
         OpStats& s = per_op[o.op];
@@ -353,8 +405,10 @@ nlohmann::ordered_json EkfEngine::metrics() const {
         z.max = std::max(z.max, o.cycles);
     }
     nlohmann::ordered_json ops, by_size;
-    for (std::size_t i = 0; i < 3; ++i) {
+    for (std::size_t i = 0; i < kOpCount; ++i) {
         const OpStats& s = per_op[i];
+        // The association unit's entry only when it ran (reports of the thesis SoC stay as they were).
+        if (i == kOpAssociate && s.operations == 0) continue;
         ops[kOpNames[i]] = {{"operations", s.operations},
                             {"cycles", s.cycles},
                             {"stall_cycles", s.stall_cycles},

@@ -90,6 +90,9 @@ private:
     void refuse(const std::string& why);
     void update_irq();
     ekf::EngineCommand latch_command();
+    void load_association_row(std::uint32_t value);
+    // OP 3: the association unit over the store; false when it was refused.
+    bool run_association(const ekf::EngineCommand& engine_cmd, std::uint64_t store_address, EkfOperation& record);
 
     void bram_b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);
     bool bram_get_dmi(tlm::tlm_generic_payload& trans, tlm::tlm_dmi& dmi);
@@ -113,6 +116,7 @@ private:
     bool draining_ = false;    // the sequencer is in an operation's engine run
     bool restart_ = false;     // START arrived while an abandoned operation was still draining
     std::vector<EkfOperation> operations_;
+    std::vector<ekf::AssocRow> assoc_table_ = std::vector<ekf::AssocRow>(ekf::kAssocMaxLandmarks);
     std::uint64_t refused_ = 0;
     double host_seconds_ = 0;
 

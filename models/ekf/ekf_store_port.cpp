@@ -9,7 +9,7 @@ namespace rvp::ekf {
 
 // --- BRAM ------------------------------------------------------------------------------------------
 
-void BramStorePort::begin(const EngineCommand&, std::uint64_t store_address) {
+void BramStorePort::begin(std::uint32_t, const std::vector<StoreSpan>&, std::uint64_t store_address) {
     base_ = static_cast<std::size_t>(store_address / 4);
     pending_.clear();
 }
@@ -91,11 +91,11 @@ void Ddr2StorePort::build_sequence(const std::vector<StoreSpan>& traffic) {
     for (std::size_t r = 0; r < runs_.size(); ++r) lines_[runs_[r].line].last_use = r;
 }
 
-void Ddr2StorePort::begin(const EngineCommand& cmd, std::uint64_t store_address) {
+void Ddr2StorePort::begin(std::uint32_t capacity, const std::vector<StoreSpan>& traffic, std::uint64_t store_address) {
     ++generation_;
     store_address_ = store_address;
-    store_end_ = store_address + 4ull * store_words(cmd.capacity);
-    build_sequence(store_traffic(cmd));
+    store_end_ = store_address + 4ull * store_words(capacity);
+    build_sequence(traffic);
     head_ = issued_ = 0;
     head_used_ = 0;
     responses_.clear();
@@ -294,12 +294,12 @@ sc_core::sc_time Ddr2StorePort::finish() {
     return sc_core::sc_time_stamp() - before;
 }
 
-void Ddr2StorePort::replay(const EngineCommand& cmd, std::uint64_t store_address,
+void Ddr2StorePort::replay(std::uint32_t capacity, const std::vector<StoreSpan>& traffic, std::uint64_t store_address,
                            const std::vector<std::uint32_t>& result) {
-    begin(cmd, store_address);
+    begin(capacity, traffic, store_address);
     first_data_ = sc_core::sc_time_stamp();
     bool first = true;
-    for (const StoreSpan& span : store_traffic(cmd)) {
+    for (const StoreSpan& span : traffic) {
         if (link_.run->stopped()) return;
         if (!span.write) {
             // Consume the span's reads as soon as their lines arrive.

@@ -33,9 +33,10 @@ namespace rvp::ekf {
 
 class StorePort : public EkfRtlMemory {
 public:
-    // Prepares for one operation on the store at `store_address` (CPU view for DDR2, bytes into
-    // the on-chip window for BRAM).
-    virtual void begin(const EngineCommand& cmd, std::uint64_t store_address) = 0;
+    // Prepares for one operation on the store of `capacity` rows at `store_address` (CPU view for
+    // DDR2, bytes into the on-chip window for BRAM) whose reads and writes are `traffic`, in order
+    // (store_traffic() of an engine operation, assoc_store_traffic() of an association).
+    virtual void begin(std::uint32_t capacity, const std::vector<StoreSpan>& traffic, std::uint64_t store_address) = 0;
     // Clocks the engine can run from now without asking for a word that has not arrived, at most `cap`;
     // 0 when the next word it will read is still on its way. Refreshes the port's view of arrivals.
     virtual std::uint64_t safe_clocks(std::uint64_t cap) = 0;
@@ -53,7 +54,7 @@ public:
 class BramStorePort : public StorePort {
 public:
     explicit BramStorePort(std::vector<std::uint32_t>& words) : words_(words) {}
-    void begin(const EngineCommand&, std::uint64_t store_address) override;
+    void begin(std::uint32_t capacity, const std::vector<StoreSpan>& traffic, std::uint64_t store_address) override;
     std::uint64_t safe_clocks(std::uint64_t cap) override { return cap; }
     void wait_for_data() override {}
     sc_core::sc_time after_batch() override { return sc_core::SC_ZERO_TIME; }
@@ -100,7 +101,7 @@ public:
     // is not fetched again): construct during elaboration.
     Ddr2StorePort(DmaLink& link, const std::string& name);
 
-    void begin(const EngineCommand& cmd, std::uint64_t store_address) override;
+    void begin(std::uint32_t capacity, const std::vector<StoreSpan>& traffic, std::uint64_t store_address) override;
     std::uint64_t safe_clocks(std::uint64_t cap) override;
     void wait_for_data() override;
     sc_core::sc_time after_batch() override;
@@ -114,7 +115,8 @@ public:
     // memory delivers them and posts its writes (data from `result`, the store after execute())
     // in 64-byte bursts, in store_traffic() order. Returns when the last read has arrived and the
     // last write is posted.
-    void replay(const EngineCommand& cmd, std::uint64_t store_address, const std::vector<std::uint32_t>& result);
+    void replay(std::uint32_t capacity, const std::vector<StoreSpan>& traffic, std::uint64_t store_address,
+                const std::vector<std::uint32_t>& result);
     // When the last replay's first read arrived: the engine cannot start computing before.
     sc_core::sc_time first_data() const { return first_data_; }
 

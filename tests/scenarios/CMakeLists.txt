@@ -117,6 +117,26 @@ function(rvp_slam_scenario name scenario expectations)
 endfunction()
 rvp_slam_scenario(door_approach door_approach 5)
 rvp_slam_scenario(room_loop room_loop 9)
+# slam.accelerate = association (issue 16): the association unit decides; every pose, landmark and
+# association outcome must equal the software path's (door_approach, room_loop).
+rvp_slam_scenario(door_approach_rt door_approach_rt 5)
+add_test(NAME scenario.door_approach_rt_estimates_of_the_software_path
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/compare_estimates.py
+                 ${OUT}/door_approach/report.json ${OUT}/door_approach_rt/report.json)
+set_tests_properties(scenario.door_approach_rt_estimates_of_the_software_path
+                     PROPERTIES FIXTURES_REQUIRED "door_approach_rtl;door_approach_rt_rtl")
+rvp_cli_test(scenario.room_loop_association_tlm 0 "SLAM timeline.*9/9 expectations hold"
+             run ${RVP_SCENARIOS}/room_loop.yaml --set harris.model=tlm --set ekf.model=tlm
+             --set slam.accelerate=association --out ${OUT}/room_loop_association_tlm)
+set_tests_properties(scenario.room_loop_association_tlm PROPERTIES FIXTURES_SETUP room_loop_association_tlm TIMEOUT 900)
+add_test(NAME scenario.room_loop_association_estimates_of_the_software_path
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/compare_estimates.py
+                 ${OUT}/room_loop_tlm/report.json ${OUT}/room_loop_association_tlm/report.json)
+set_tests_properties(scenario.room_loop_association_estimates_of_the_software_path
+                     PROPERTIES FIXTURES_REQUIRED "room_loop_tlm;room_loop_association_tlm")
+rvp_cli_test(bad.slam_accelerate 2
+             "--set slam.accelerate=matching: bad value for 'accelerate' \\(choice\\): 'matching' is not one of: none, association"
+             run ${RVP_SCENARIOS}/door_approach.yaml --set slam.accelerate=matching --out ${OUT}/bad_slam_accelerate)
 # The DVI monitor off (slam.monitor = false): no scan-out, and the robot estimates exactly what it
 # does with the monitor on (only DDR2 and CPU timing differ).
 rvp_cli_test(scenario.door_approach_no_monitor 0 "SLAM timeline.*5/5 expectations hold"

@@ -106,9 +106,14 @@ struct ModelAssociator {
     std::vector<ekf_slam_association_row> rows = std::vector<ekf_slam_association_row>(EKF_SLAM_MAX_LANDMARKS);
     std::uint64_t runs = 0, ideal_cycles = 0, with_second = 0;
 
-    static int run(void* context, const ekf_slam_association_row* rows, std::uint32_t capacity, std::uint32_t size,
-                   const float q_diag[3], ekf_slam_association_result* result) {
+    static void load_row(void* context, std::uint32_t slot, const ekf_slam_association_row* row) {
+        static_cast<ModelAssociator*>(context)->rows.at(slot) = *row;
+    }
+
+    static int run(void* context, std::uint32_t capacity, std::uint32_t size, const float q_diag[3],
+                   ekf_slam_association_result* result) {
         auto* self = static_cast<ModelAssociator*>(context);
+        const std::vector<ekf_slam_association_row>& rows = self->rows;
         AssocCommand cmd;
         cmd.capacity = capacity;
         cmd.size = size;
@@ -148,7 +153,8 @@ public:
         const int status = ekf_slam_init(&fw_, &config, engine_.store.data(), {&ModelEngine::run, &engine_}, &bad);
         EXPECT_EQ(status, EKF_SLAM_OK) << (bad ? bad : "");
         associator_.store = &engine_.store;
-        if (accelerate) ekf_slam_set_associator(&fw_, {&ModelAssociator::run, &associator_, associator_.rows.data()});
+        if (accelerate)
+            ekf_slam_set_associator(&fw_, {&ModelAssociator::load_row, &ModelAssociator::run, &associator_});
     }
 
     void predict(float u_r, float u_beta) {

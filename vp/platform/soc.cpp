@@ -255,15 +255,22 @@ namespace {
 constexpr int kDeviceRamb36 = 48;
 constexpr int kHarrisRamb36 = 29;
 constexpr int kEkfEngineRamb36 = 3;
+// scripts/synth-assoc: the association unit's table (4 RAMB36, rtl/ekf/README.md), in the design when
+// the firmware used it (slam.accelerate = association).
+constexpr int kAssociationUnitRamb36 = 4;
 
 // With the EKF store on chip (ekf.sigma = bram): does the design still fit the FPGA's block RAM?
 nlohmann::ordered_json block_ram_budget(const nlohmann::ordered_json& ekf) {
     if (!ekf.contains("ramb36_needed")) return nullptr;
     const int store = ekf["ramb36_needed"].get<int>();
-    const int total = store + kHarrisRamb36 + kEkfEngineRamb36;
+    const bool association_unit = ekf["per_op"].contains("associate");
+    const int total = store + kHarrisRamb36 + kEkfEngineRamb36 + (association_unit ? kAssociationUnitRamb36 : 0);
     nlohmann::ordered_json budget = {
-        {"device_ramb36", kDeviceRamb36}, {"harris_ramb36", kHarrisRamb36}, {"ekf_engine_ramb36", kEkfEngineRamb36},
-        {"ekf_store_ramb36", store},      {"total_ramb36", total},          {"fits", total <= kDeviceRamb36}};
+        {"device_ramb36", kDeviceRamb36}, {"harris_ramb36", kHarrisRamb36}, {"ekf_engine_ramb36", kEkfEngineRamb36}};
+    if (association_unit) budget["association_unit_ramb36"] = kAssociationUnitRamb36;
+    budget["ekf_store_ramb36"] = store;
+    budget["total_ramb36"] = total;
+    budget["fits"] = total <= kDeviceRamb36;
     if (total > kDeviceRamb36)
         budget["warning"] = "ekf.sigma = bram needs " + std::to_string(total) +
                             " RAMB36 with the Harris core; the "

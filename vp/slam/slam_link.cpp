@@ -150,6 +150,15 @@ config::ModelSpec slam_config_spec() {
          {},
          "draw the DVI monitor picture (cameras, corners, matches, top view) through the CH7301C; false "
          "leaves the DVI off, which saves the scan-out's DDR2 traffic and the drawing (simulation speed)"},
+        {"accelerate",
+         Kind::Choice,
+         "none",
+         "",
+         "",
+         {"none", "association"},
+         "what the firmware hands to hardware: none (the thesis SoC, association in software) or association "
+         "(the association unit beside the EKF engine computes Psi, its inverse and the Mahalanobis distance of "
+         "every landmark; rtl/ekf/README.md); matching and all come with the matcher core"},
     };
     return spec;
 }
@@ -216,6 +225,8 @@ slam_params make_params(const config::Settings& settings, const world::Scene& sc
     p.monitor = slam_section.boolean("monitor") ? 1u : 0u;
     p.harris_subpixel =
         static_cast<std::uint32_t>(settings.section("harris").choice(harris::kSubpixelModes, "subpixel"));
+    p.accelerate =
+        slam_section.string("accelerate") == "association" ? SLAM_ACCELERATE_ASSOCIATION : SLAM_ACCELERATE_NONE;
     return p;
 }
 
