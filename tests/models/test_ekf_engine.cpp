@@ -13,6 +13,7 @@
 #include "core/run_control.h"
 #include "models/ddr2/ddr2.h"
 #include "models/ekf/ekf_engine_device.h"
+#include "rtl/ekf/ref/ekf_assoc_ref.h"
 #include "rtl/ekf/ref/ekf_engine_ref.h"
 #include "rtl/ekf/ref/ekf_keys.h"
 #include "core/config.h"
@@ -96,6 +97,34 @@ struct Bench {
         probe.write32(EkfEngine::CTRL, 3);  // START | IRQ_ENABLE
     }
     std::uint32_t status() { return probe.read32(EkfEngine::STATUS); }
+
+    // ASSOCIATE (OP 3): the rows through M, NU and ASSOC_LOAD, Q, then START.
+    void start_association(const ekf::AssocCommand& cmd, std::uint32_t addr) {
+        for (std::uint32_t i = 0; i < cmd.rows.size(); ++i) {
+            const ekf::AssocRow& row = cmd.rows[i];
+            for (std::uint32_t r = 0; r < 3; ++r) {
+                for (std::uint32_t c = 0; c < 6; ++c) probe.write32(EkfEngine::M00 + 4 * (6 * r + c), row.h[r][c]);
+                probe.write32(EkfEngine::NU0 + 4 * r, row.nu[r]);
+            }
+            probe.write32(EkfEngine::ASSOC_LOAD, i | (row.skip ? 0x80000000u : 0u));
+        }
+        for (std::uint32_t k = 0; k < 3; ++k) probe.write32(EkfEngine::ASSOC_Q0 + 4 * k, cmd.q[k]);
+        probe.write32(EkfEngine::OP, 3);
+        probe.write32(EkfEngine::STATE_ADDR, addr);
+        probe.write32(EkfEngine::CAPACITY, cmd.capacity);
+        probe.write32(EkfEngine::SIZE, cmd.size);
+        probe.write32(EkfEngine::CTRL, 3);  // START | IRQ_ENABLE
+    }
+    ekf::AssocResult association_result() {
+        ekf::AssocResult r;
+        r.best_slot = probe.read32(EkfEngine::ASSOC_BEST);
+        r.best_pi = probe.read32(EkfEngine::ASSOC_BEST_PI);
+        r.second_slot = probe.read32(EkfEngine::ASSOC_SECOND);
+        r.second_pi = probe.read32(EkfEngine::ASSOC_SECOND_PI);
+        for (std::uint32_t k = 0; k < 9; ++k)
+            r.best_psi_inv[k / 3][k % 3] = probe.read32(EkfEngine::ASSOC_PSI_INV00 + 4 * k);
+        return r;
+    }
 };
 
 // Simulates until every bench's operation has ended (STATUS.BUSY low), at most `limit`.
@@ -247,7 +276,7 @@ TEST(EkfEngine, RefusedCommandsTouchNothing) {
     b.load(before);
     sc_core::sc_start(sc_core::SC_ZERO_TIME);
     EngineCommand bad_op = random_command(rng, EngineOp::Predict, 9, 0);
-    bad_op.op = static_cast<EngineOp>(3);
+    bad_op.op = static_cast<EngineOp>(4);  // 3 is ASSOCIATE (the association unit)
     const EngineCommand too_big = random_command(rng, EngineOp::Predict, kCapacity + 3, 0);
     const EngineCommand bad_slot = random_command(rng, EngineOp::Update, 9, 2);  // SIZE 9 holds slots 0, 1
     for (const EngineCommand& cmd : {bad_op, too_big, bad_slot}) {
@@ -482,4 +511,108 @@ TEST(EkfEngine, WriteQueueOfOneGivesTheSameStoreAndTakesLonger) {
     EXPECT_EQ(m["dma"]["write_queue"], 1u);
     EXPECT_EQ(m["dma"]["max_writes_in_flight"], 1u);
     EXPECT_FALSE(piped.engine->metrics()["dma"].contains("write_queue"));
+}
+
+namespace {
+
+// A store whose Sigma is symmetric positive definite (diagonally dominant) and rows shaped like the
+// firmware's Jacobian: Psi is invertible, so the distances and the best / second-best are exercised.
+struct AssociationCase {
+    std::vector<std::uint32_t> store;
+    ekf::AssocCommand cmd;
+};
+AssociationCase association_case(std::mt19937& rng) {
+    AssociationCase a;
+    std::uniform_real_distribution<float> value(-1.0f, 1.0f);
+    a.store.assign(ekf::store_words(kCapacity), 0);
+    for (std::uint32_t r = 0; r < kCapacity; ++r)
+        for (std::uint32_t c = r; c < kCapacity; ++c)
+            a.store[ekf::sigma_word(kCapacity, r, c)] = bits(r == c ? 50.0f + 10 * value(rng) : value(rng));
+    a.cmd.capacity = kCapacity;
+    a.cmd.size = kCapacity;
+    a.cmd.q[0] = bits(4.0f);
+    a.cmd.q[1] = bits(0.01f);
+    a.cmd.q[2] = bits(4.0f);
+    for (std::uint32_t i = 0; i < kLandmarks; ++i) {
+        ekf::AssocRow row;
+        for (int r = 0; r < 2; ++r)
+            for (int c : {0, 1, 3, 4}) row.h[r][c] = bits(value(rng));
+        row.h[1][2] = bits(-1.0f);
+        row.h[2][5] = bits(1.0f);
+        for (auto& x : row.nu) x = bits(10 * value(rng));
+        row.skip = i == 3;
+        a.cmd.rows.push_back(row);
+    }
+    return a;
+}
+
+void expect_association(Bench& b, const ekf::AssocResult& want) {
+    EXPECT_FALSE(b.run.stopped()) << b.run.message();
+    EXPECT_EQ(b.status() & 7u, 2u) << b.engine->name();  // DONE only
+    EXPECT_TRUE(b.irq);
+    b.probe.write32(EkfEngine::STATUS, 2);
+    const ekf::AssocResult got = b.association_result();
+    EXPECT_EQ(got.best_slot, want.best_slot) << b.engine->name();
+    EXPECT_EQ(got.best_pi, want.best_pi) << b.engine->name();
+    EXPECT_EQ(got.second_slot, want.second_slot) << b.engine->name();
+    EXPECT_EQ(got.second_pi, want.second_pi) << b.engine->name();
+    for (int k = 0; k < 3; ++k)
+        for (int c = 0; c < 3; ++c) EXPECT_EQ(got.best_psi_inv[k][c], want.best_psi_inv[k][c]) << b.engine->name();
+}
+
+}  // namespace
+
+// ASSOCIATE on the device: the Verilated unit and the C++ model give associate()'s results in the
+// ASSOC_* registers and leave the store as it was; they take assoc_ideal_cycles() plus their stalls
+// (none in block RAM).
+void check_association(const std::string& sigma) {
+    Bench rtl("assoc_rtl_" + sigma, {{"model", "rtl"}, {"sigma", sigma}}, {{"model", "timed"}});
+    Bench tlm("assoc_tlm_" + sigma, {{"model", "tlm"}, {"sigma", sigma}}, {{"model", "timed"}});
+    std::mt19937 rng(16);
+    const AssociationCase a = association_case(rng);
+    const ekf::AssocResult want = ekf::associate(a.cmd, a.store.data());
+    ASSERT_NE(want.best_slot, ekf::kAssocNone);
+    ASSERT_NE(want.second_slot, ekf::kAssocNone);
+    const std::uint64_t ideal = ekf::assoc_ideal_cycles(a.cmd);
+    for (Bench* b : {&rtl, &tlm}) b->load(a.store);
+    sc_core::sc_start(sc_core::SC_ZERO_TIME);
+    for (Bench* b : {&rtl, &tlm}) b->start_association(a.cmd, b->store_addr);
+    run_until_idle({&rtl, &tlm});
+    for (Bench* b : {&rtl, &tlm}) {
+        expect_association(*b, want);
+        const std::uint32_t cycles = b->probe.read32(EkfEngine::CYCLES);
+        const std::uint32_t stalls = b->probe.read32(EkfEngine::STALL_CYCLES);
+        EXPECT_EQ(cycles, ideal + stalls) << b->engine->name();
+        if (sigma == "bram") {
+            EXPECT_EQ(stalls, 0u) << b->engine->name();
+        } else {
+            EXPECT_GT(stalls, 0u) << b->engine->name();
+        }
+        EXPECT_EQ(b->store(), a.store) << b->engine->name() << ": ASSOCIATE wrote the store";
+        EXPECT_EQ(b->engine->metrics()["per_op"]["associate"]["operations"], 1u);
+    }
+    if (sigma == "ddr2") {
+        EXPECT_EQ(rtl.engine->metrics()["out_of_order_reads"], 0u);  // assoc_store_traffic() is the RTL's order
+        EXPECT_LE(tlm.probe.read32(EkfEngine::CYCLES), rtl.probe.read32(EkfEngine::CYCLES));
+    }
+}
+
+TEST(EkfEngine, AssociateRtlAndTlmMatchTheModelInBram) { check_association("bram"); }
+TEST(EkfEngine, AssociateRtlAndTlmMatchTheModelInDdr2) { check_association("ddr2"); }
+
+// A SIZE the unit refuses sets ERROR and leaves the result registers; a row beyond the table is ignored.
+TEST(EkfEngine, AssociateRefusalAndRowOutsideTheTable) {
+    Bench b("assoc_refusal", {{"model", "tlm"}, {"sigma", "bram"}});
+    std::mt19937 rng(3);
+    AssociationCase a = association_case(rng);
+    b.load(a.store);
+    sc_core::sc_start(sc_core::SC_ZERO_TIME);
+    b.probe.write32(EkfEngine::ASSOC_LOAD, 120);  // ignored, with a warning
+    a.cmd.size = 7;                               // not 3 + 3N
+    a.cmd.rows.clear();
+    b.start_association(a.cmd, b.store_addr);
+    run_until_idle({&b});
+    EXPECT_EQ(b.status() & 7u, 4u);  // ERROR only
+    EXPECT_EQ(b.probe.read32(EkfEngine::ASSOC_BEST), ekf::kAssocNone);
+    EXPECT_EQ(b.engine->operations().size(), 0u);
 }

@@ -116,7 +116,9 @@ std::uint32_t store_words(std::uint32_t capacity) { return capacity + capacity *
 
 std::string refusal(const EngineCommand& cmd) {
     const auto op = static_cast<std::uint32_t>(cmd.op);
-    if (op > 2) return "OP " + std::to_string(op) + " is not an operation (0 PREDICT, 1 ADD_LANDMARK, 2 UPDATE)";
+    if (op > 2)
+        return "OP " + std::to_string(op) +
+               " is not an operation (0 PREDICT, 1 ADD_LANDMARK, 2 UPDATE; 3 ASSOCIATE is the association unit's)";
     if (cmd.capacity < 3 || (cmd.capacity - 3) % 3 != 0 || cmd.capacity > kEngineMaxCapacity)
         return "CAPACITY " + std::to_string(cmd.capacity) + " is not 3 + 3 * max_landmarks in 3.." +
                std::to_string(kEngineMaxCapacity);
