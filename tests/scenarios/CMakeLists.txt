@@ -129,9 +129,12 @@ rvp_cli_test(scenario.room_loop_association_tlm 0 "SLAM timeline.*9/9 expectatio
              run ${RVP_SCENARIOS}/room_loop.yaml --set harris.model=tlm --set ekf.model=tlm
              --set slam.accelerate=association --out ${OUT}/room_loop_association_tlm)
 set_tests_properties(scenario.room_loop_association_tlm PROPERTIES FIXTURES_SETUP room_loop_association_tlm TIMEOUT 900)
+# The unit frees the CPU sooner, so the robot takes keyframe 86 one camera frame earlier (measured);
+# up to there every pose and association outcome must be the software path's.
 add_test(NAME scenario.room_loop_association_estimates_of_the_software_path
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/compare_estimates.py
-                 ${OUT}/room_loop_tlm/report.json ${OUT}/room_loop_association_tlm/report.json)
+                 ${OUT}/room_loop_tlm/report.json ${OUT}/room_loop_association_tlm/report.json
+                 --same-frames-prefix 80)
 set_tests_properties(scenario.room_loop_association_estimates_of_the_software_path
                      PROPERTIES FIXTURES_REQUIRED "room_loop_tlm;room_loop_association_tlm")
 rvp_cli_test(bad.slam_accelerate 2
