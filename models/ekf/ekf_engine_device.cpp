@@ -232,8 +232,8 @@ void EkfEngine::load_association_row(std::uint32_t value) {
     r.skip = (value & ASSOC_LOAD_SKIP) != 0;
 }
 
-bool EkfEngine::run_association(const ekf::EngineCommand& engine_cmd, std::uint64_t store_address,
-                                EkfOperation& record) {
+bool EkfEngine::run_association(const ekf::EngineCommand& engine_cmd, std::uint64_t store_address, EkfOperation& record,
+                                ekf::AssocResult& result) {
     ekf::AssocCommand cmd;
     cmd.capacity = engine_cmd.capacity;
     cmd.size = engine_cmd.size;
@@ -243,10 +243,13 @@ bool EkfEngine::run_association(const ekf::EngineCommand& engine_cmd, std::uint6
         return false;
     }
     cmd.rows.assign(assoc_table_.begin(), assoc_table_.begin() + (cmd.size - 3) / 3);
-    ekf::AssocResult result;
     const ekf::EkfBackend::Outcome outcome = backend_->associate(cmd, store_address, period_, result);
     record.cycles = outcome.cycles;
     record.stall_cycles = outcome.stall_cycles;
+    return true;
+}
+
+void EkfEngine::publish_association(const ekf::AssocResult& result) {
     registers.value(ASSOC_BEST) = result.best_slot;
     registers.value(ASSOC_BEST_PI) = result.best_pi;
     registers.value(ASSOC_SECOND) = result.second_slot;
@@ -254,7 +257,6 @@ bool EkfEngine::run_association(const ekf::EngineCommand& engine_cmd, std::uint6
     for (std::uint32_t k = 0; k < 3; ++k)
         for (std::uint32_t b = 0; b < 3; ++b)
             registers.value(ASSOC_PSI_INV00 + 4 * (3 * k + b)) = result.best_psi_inv[k][b];
-    return true;
 }
 
 // --- operations ------------------------------------------------------------------------------------
@@ -297,8 +299,9 @@ void EkfEngine::sequencer() {
         const std::uint64_t store_address = sigma_in_bram_ ? state_addr - bram_base_ : state_addr;
         link_.state_addr = state_addr;
         draining_ = true;
+        ekf::AssocResult association;
         if (associate) {
-            if (!run_association(cmd, store_address, record)) {
+            if (!run_association(cmd, store_address, record, association)) {
                 draining_ = false;
                 continue;
             }
@@ -310,6 +313,7 @@ void EkfEngine::sequencer() {
         draining_ = false;
         host_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - host_start).count();
         if (run_.stopped() || epoch != epoch_) continue;
+        if (associate) publish_association(association);  // an abandoned one leaves the registers
         record.done = sc_core::sc_time_stamp();
         registers.value(CYCLES) = static_cast<std::uint32_t>(std::min<std::uint64_t>(record.cycles, 0xffffffffu));
         registers.value(STALL_CYCLES) =

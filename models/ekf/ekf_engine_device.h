@@ -91,8 +91,11 @@ private:
     void update_irq();
     ekf::EngineCommand latch_command();
     void load_association_row(std::uint32_t value);
-    // OP 3: the association unit over the store; false when it was refused.
-    bool run_association(const ekf::EngineCommand& engine_cmd, std::uint64_t store_address, EkfOperation& record);
+    // OP 3: the association unit over the store; false when it was refused. publish_association
+    // puts a finished one's result in the ASSOC_* registers.
+    bool run_association(const ekf::EngineCommand& engine_cmd, std::uint64_t store_address, EkfOperation& record,
+                         ekf::AssocResult& result);
+    void publish_association(const ekf::AssocResult& result);
 
     void bram_b_transport(tlm::tlm_generic_payload& trans, sc_core::sc_time& delay);
     bool bram_get_dmi(tlm::tlm_generic_payload& trans, tlm::tlm_dmi& dmi);
