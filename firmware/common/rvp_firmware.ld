@@ -73,11 +73,6 @@ SECTIONS
         __ddr2_end = .;
     } > ddr2
 
-    /* Code bram has no room for, that the thesis SoC's paths never run (RVP_DDR2_CODE, e.g. the
-     * association unit's driver): behind the DDR2 buffers, so their addresses stay as they were. */
-    .ddr2_text : ALIGN(64) {
-        *(.rvp_ddr2_text .rvp_ddr2_text.*)
-    } > ddr2
     /* ld does not advance the location counter over .tbss: start .bss explicitly behind it. */
     .bss ALIGN(ADDR(.tbss) + SIZEOF(.tbss), 8) (NOLOAD) : {
         *(.sbss .sbss.* .gnu.linkonce.sb.*)

@@ -119,6 +119,9 @@ target_link_libraries(xbee_demo PRIVATE rvp_telemetry)
 target_sources(slam PRIVATE ${firmware_root}/slam/telemetry.c)
 target_link_libraries(slam PRIVATE rvp_telemetry)
 target_include_directories(slam PRIVATE ${firmware_root}/slam)
+# 3 KiB of stack (the deepest path, main -> stereo_match_corners, takes about 1.2 KiB plus an
+# interrupt frame: firmware/slam/README.md) leave bram room for the association unit's path.
+target_link_options(slam PRIVATE -Wl,--defsym=__stack_size=0xC00)
 
 # dvi_demo: the DVI path end to end; its test picture is also drawn by the host test (tests/dvi).
 rvp_add_program(dvi_demo SOURCES ${firmware_root}/dvi_demo/test_picture.c)

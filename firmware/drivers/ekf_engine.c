@@ -85,8 +85,8 @@ uint32_t rvp_ekf_engine_error_addr(void) { return ekf_read(EKF_ERROR_ADDR); }
 uint64_t rvp_ekf_engine_total_cycles(void) { return total_cycles; }
 uint64_t rvp_ekf_engine_wfi_ns(void) { return wfi_ns; }
 
-/* The association unit's path lives in DDR2: bram is full, and the thesis SoC never runs it. */
-RVP_DDR2_CODE void rvp_ekf_assoc_load_row(uint32_t slot, const float h[3][6], const float nu[3], bool skip) {
+/* The association unit (OP 3 ASSOCIATE, slam.accelerate = association). */
+void rvp_ekf_assoc_load_row(uint32_t slot, const float h[3][6], const float nu[3], bool skip) {
     const uint32_t m_cols = (EKF_M10 - EKF_M00) / 4u;
     for (uint32_t r = 0; r < 3u; ++r)
         for (uint32_t c = 0; c < m_cols; ++c) ekf_write(EKF_M00 + 4u * (r * m_cols + c), float_bits(h[r][c]));
@@ -100,7 +100,7 @@ static float bits_float(uint32_t bits) {
     return value;
 }
 
-RVP_DDR2_CODE int rvp_ekf_assoc_run(uint32_t size, const float q[3], rvp_ekf_assoc_result* out) {
+int rvp_ekf_assoc_run(uint32_t size, const float q[3], rvp_ekf_assoc_result* out) {
     if (ekf_read(EKF_STATUS) & EKF_STATUS_BUSY_MASK) return -2;
     ekf_write(EKF_OP, RVP_EKF_OP_ASSOCIATE);
     ekf_write(EKF_SIZE, size);

@@ -12,7 +12,5 @@ static inline void rvp_mmio_write32(uintptr_t address, uint32_t value) { *(volat
 /* Places a zero-initialised (uninitialised in C terms) object in DDR2 instead of bram, for
  * buffers bram cannot hold: `static uint8_t frame[640 * 480 * 2] RVP_DDR2;` */
 #define RVP_DDR2 __attribute__((section(".bss.rvp.ddr2"), aligned(64)))
-/* Code placed in DDR2 (firmware/common/rvp_firmware.ld .ddr2_text): for paths bram has no room for. */
-#define RVP_DDR2_CODE __attribute__((section(".rvp_ddr2_text"), noinline))
 
 #endif

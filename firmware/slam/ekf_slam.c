@@ -7,13 +7,6 @@
 #include <math.h>
 #include <string.h>
 
-/* The accelerated path's code lives in DDR2 on the robot: bram is full (firmware/common/rvp_firmware.ld). */
-#if defined(__riscv)
-#define ACCELERATED_PATH __attribute__((section(".rvp_ddr2_text"), noinline))
-#else
-#define ACCELERATED_PATH
-#endif
-
 #define EKF_PI ((float)3.14159265358979323846)
 #define SINGULAR_RADIUS_MM ((float)1e-3)     /* kSingularRadiusMm<float> */
 #define DEGENERATE_DISTANCE_MM ((float)1e-3) /* kDegenerateDistanceMm<float> */
@@ -486,8 +479,9 @@ void ekf_slam_set_associator(struct ekf_slam* ekf, struct ekf_slam_associator as
 
 /* slam.accelerate = association: the unit's rows (the same prediction and innovation the software
  * path computes), its run, its best landmark. */
-ACCELERATED_PATH static int associate_in_unit(struct ekf_slam* ekf, const struct ekf_slam_observation* z, int* best,
-                                              float* best_pi) {
+/* noinline: kept out of ekf_slam_update, whose software loop then compiles as before. */
+__attribute__((noinline)) static int associate_in_unit(struct ekf_slam* ekf, const struct ekf_slam_observation* z,
+                                                       int* best, float* best_pi) {
     for (uint32_t i = 0; i < ekf->landmark_count; ++i) {
         struct measurement_prediction pred;
         struct ekf_slam_association_row row;

@@ -172,13 +172,13 @@ static int engine_backend(void* context, const struct ekf_slam_engine_command* c
 }
 
 /* slam.accelerate = association: the front-end's rows to the unit's table, ASSOCIATE, its result. */
-RVP_DDR2_CODE static void unit_load_row(void* context, uint32_t slot, const struct ekf_slam_association_row* row) {
+static void unit_load_row(void* context, uint32_t slot, const struct ekf_slam_association_row* row) {
     (void)context;
     rvp_ekf_assoc_load_row(slot, row->h, row->nu, row->skip != 0);
 }
 
-RVP_DDR2_CODE static int unit_associate(void* context, uint32_t capacity, uint32_t size, const float q_diag[3],
-                                        struct ekf_slam_association_result* result) {
+static int unit_associate(void* context, uint32_t capacity, uint32_t size, const float q_diag[3],
+                          struct ekf_slam_association_result* result) {
     (void)context;
     if (capacity != slam_report.state_capacity) return -1;
     rvp_ekf_assoc_result r;
