@@ -4,11 +4,12 @@
 // mahalanobis), operation by operation, in the engine's float units (ekf_fp_mul, ekf_fp_add) and a
 // divider with the same rounding rules (ekf_fp_div); rtl/ekf/ref/ekf_assoc_ref.h is its C++ model.
 //
-// The firmware writes one table row per landmark before START (tbl_* port: the TABLE register
-// window): the 3x6 Jacobian h, the innovation nu (both from its own expected measurement) and a skip
-// flag (degenerate prediction). The unit reads Sigma's blocks from the store through the engine's
+// The firmware writes one table row per landmark before START (tbl_* port; on the SoC the row's
+// words come from the M and NU registers at an ASSOC_LOAD write, models/ekf/README.md): the 3x6
+// Jacobian h, the innovation nu (both from its own expected measurement) and a skip flag
+// (degenerate prediction). The unit reads Sigma's blocks from the store through the engine's
 // read port: the robot block once, then per landmark Sigma(0..2, c..c+2) and Sigma(c..c+2, c..c+2)
-// (c = 3 + 3 slot), in store_traffic order.
+// (c = 3 + 3 slot), in assoc_store_traffic() order.
 //
 // Structure: per landmark a LOAD phase (15 store words from the response FIFO and 22 table words
 // into operand registers) and a RUN phase that issues a fixed microprogram (`prog`, built below in
