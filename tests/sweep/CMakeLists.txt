@@ -16,7 +16,7 @@ if(NOT rvp_sweep_python)
 endif()
 
 if(rvp_sweep_python)
-  foreach(case grid_2x2 resume failed_point exit_codes plot bad_input slurm hosts studies)
+  foreach(case grid_2x2 resume failed_point exit_codes plot index bad_input slurm hosts studies)
     add_test(NAME sweep.${case}
              COMMAND ${rvp_sweep_python} ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep.py ${case}
                      ${CMAKE_CURRENT_BINARY_DIR}/out/${case})

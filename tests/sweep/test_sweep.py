@@ -7,6 +7,7 @@ which takes well under a second per point.
 import csv
 import glob
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -202,6 +203,90 @@ def case_studies(out):
             count = len(f.read().split("\n")) - 1
         if name in expected_points:
             check(count == expected_points[name], f"{name}: {count} points")
+
+
+def case_index(out):
+    """index.html shows every plot and every row of results.csv; each point's report.html links the
+    index and the plots once, also after the sweep is collected again."""
+    import html.parser
+    args = [HELLO, *GRID_2X2, "--plot", "run.simulated_time_s:cpu.quantum", "--plot", "cpu.cycles:cpu.cpi_alu",
+            "--out", out]
+    check(sweep(*args).returncode == 0, "sweep with two plots")
+    check(sweep(*args, "--collect-only").returncode == 0, "collected again")
+    columns, rows = rows_of(out)
+
+    class Page(html.parser.HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.images, self.links, self.header, self.cells, self.in_body, self.row = [], [], [], [], False, None
+            self.title, self.shown = None, []
+
+        def handle_starttag(self, tag, attrs):
+            a = dict(attrs)
+            if tag == "img":
+                self.images.append(a["src"])
+            if tag == "a":
+                self.links.append(a["href"])
+            if tag == "tbody":
+                self.in_body = True
+            if tag == "tr" and self.in_body:
+                self.row = []
+                self.cells.append(self.row)
+            if tag == "td":
+                self.title = a.get("title")
+
+        def handle_data(self, data):
+            if self.lasttag == "th" and data.strip():
+                self.header.append(data)
+            elif self.row is not None and self.lasttag in ("td", "a") and data.strip():
+                # A metric shows in engineering notation; its cell's title is the CSV's text.
+                self.row.append(self.title if self.title is not None else data)
+                if self.title is not None:
+                    self.shown.append(data)
+
+    page = Page()
+    with open(os.path.join(out, "index.html"), encoding="utf-8") as f:
+        text = f.read()
+    page.feed(text)
+    plots = sorted(os.path.basename(p) for p in glob.glob(os.path.join(out, "plots", "*.png")))
+    check(len(plots) == 2, f"two plots: {plots}")
+    check(sorted(os.path.basename(i) for i in page.images) == plots, f"every plot shown: {page.images}")
+    check(all(not (u.startswith("http") or u.startswith("//")) for u in page.images + page.links),
+          "nothing outside the sweep's folder is linked or loaded")
+    check("<script src" not in text and "addEventListener('click'" in text, "the sort is inline JavaScript")
+    check(page.header == columns, f"the table's columns are results.csv's: {page.header}")
+    check(len(page.cells) == len(rows), f"one table row per point: {len(page.cells)}")
+    table = {tuple(r) for r in page.cells}
+    check(page.shown and not any(re.search(r"\d[eE][-+]?\d", t) for t in page.shown),
+          f"metrics shown without exponents: {page.shown}")
+    check("4.08 ms" in page.shown, f"run.simulated_time_s in engineering notation: {page.shown}")
+    for row in rows:
+        check(tuple(v for v in row.values() if v != "") in table, f"row {row['point']} in the table as in the CSV")
+        check(f"points/{row['point']}/report.html" in page.links, f"point {row['point']} links its report")
+        with open(os.path.join(out, "points", row["point"], "report.html"), encoding="utf-8") as f:
+            report = f.read()
+        check(report.count('href="../../index.html"') == 1, f"{row['point']}: report links the index once")
+        for p in plots:
+            check(report.count(f'href="../../plots/{p}"') == 1, f"{row['point']}: report links {p} once")
+    # The sort runs in a browser: two clicks on cpu.cycles order the rows by it, largest first.
+    browser = os.environ.get("RVP_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
+    if not browser:
+        print("chromium is not installed: the sort is not run in a browser")
+        return
+    clicks = ('<script>const h = [...document.querySelectorAll("th")].find(t => t.textContent == "cpu.cycles");'
+              "h.click(); h.click();</script></body>")
+    sorted_page = os.path.join(out, "index_sorted.html")
+    with open(sorted_page, "w", encoding="utf-8") as f:
+        f.write(text.replace("</body>", clicks))
+    dom = subprocess.run([browser, "--headless", "--disable-gpu", "--no-sandbox", "--no-first-run",
+                          f"--user-data-dir={os.path.join(out, 'profile')}", "--dump-dom",
+                          "file://" + os.path.abspath(sorted_page)],
+                         stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, timeout=180).stdout
+    after = Page()
+    after.feed(dom)
+    cycles = {r["point"]: int(r["cpu.cycles"]) for r in rows}
+    order = [cycles[r[0]] for r in after.cells]  # the first cell names the point
+    check(len(order) == len(rows) and order == sorted(order, reverse=True), f"sorted by cpu.cycles, down: {order}")
 
 
 CASES = {name[len("case_"):]: fn for name, fn in globals().items() if name.startswith("case_")}
