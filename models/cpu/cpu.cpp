@@ -1814,6 +1814,11 @@ nlohmann::ordered_json Cpu::metrics() const {
     m["instructions"] = instret_;
     m["cycles"] = cycles;
     m["cpi"] = instret_ ? static_cast<double>(cycles) / static_cast<double>(instret_) : 0.0;
+    // CPI of the cycles the core executed: a firmware that sleeps in WFI most of the run has a total
+    // CPI far above what its code costs.
+    const std::uint64_t wfi_cycles = std::min(cycles, wfi_ticks_ / period_ticks_);
+    m["busy_cpi"] = instret_ ? static_cast<double>(cycles - wfi_cycles) / static_cast<double>(instret_) : 0.0;
+    m["wfi_cycles"] = wfi_cycles;
     m["wfi_time_s"] = static_cast<double>(wfi_ticks_) / static_cast<double>(units_per_ps_) * 1e-12;
     m["traps"] = traps_;
     m["interrupts"] = interrupts_;

@@ -24,7 +24,7 @@ Program recording_handler(std::uint32_t base) {
 }  // namespace
 
 TEST(CpuInterrupts, WfiWaitsForTheTimerInterrupt) {
-    Bench bench;
+    Bench bench({{"clock", "100MHz"}});
     bench.load(recording_handler(0x4000));
     bench.irq->changes = {{sc_time(50, SC_US), 7, true}};
     Program p;
@@ -43,6 +43,15 @@ TEST(CpuInterrupts, WfiWaitsForTheTimerInterrupt) {
     const double wfi_s = bench.cpu->metrics()["wfi_time_s"].get<double>();
     EXPECT_GT(wfi_s, 45e-6);
     EXPECT_LT(wfi_s, 50e-6);
+    // Busy CPI counts the cycles outside WFI only: the WFI cycles are the WFI time in clock periods
+    // (whole periods, so within one), and busy plus WFI cycles are all cycles.
+    const auto m = bench.cpu->metrics();
+    const double hz = 100e6;  // the bench's cpu.clock
+    EXPECT_NEAR(static_cast<double>(m["wfi_cycles"].get<std::uint64_t>()), wfi_s * hz, 1.0);
+    const double instructions = m["instructions"].get<double>();
+    EXPECT_NEAR(m["busy_cpi"].get<double>() * instructions + m["wfi_cycles"].get<double>(), m["cycles"].get<double>(),
+                1e-6);
+    EXPECT_LT(m["busy_cpi"].get<double>(), m["cpi"].get<double>());
     EXPECT_GE(sc_core::sc_time_stamp(), sc_time(50, SC_US));
     EXPECT_EQ(bench.cpu->metrics()["interrupts"], 1);
 }

@@ -92,8 +92,8 @@ TEST(CpuUnhandled, MetricsAreReported) {
     bench.run_program(p);
     testing::internal::GetCapturedStderr();
     const auto m = bench.cpu->metrics();
-    for (const char* key : {"instructions", "cycles", "cpi", "wfi_time_s", "traps", "interrupts", "bus_transactions",
-                            "stall_cycles", "dmi_grants"}) {
+    for (const char* key : {"instructions", "cycles", "cpi", "busy_cpi", "wfi_cycles", "wfi_time_s", "traps",
+                            "interrupts", "bus_transactions", "stall_cycles", "dmi_grants"}) {
         EXPECT_TRUE(m.contains(key)) << key;
     }
     EXPECT_EQ(m["instructions"], 0);  // the ecall did not retire
