@@ -1,5 +1,6 @@
 #include "models/ch7301c/ch7301c.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -187,6 +188,14 @@ void Ch7301c::video_frame(std::uint64_t frame, const std::vector<std::uint32_t>&
     picture_stale_ = true;
     if (output_dir_.empty() || output_kind_ == DviOutput::None || frame % every_ != 0) return;
     const std::vector<std::uint8_t>& picture = last_picture();
+    if (output_kind_ == DviOutput::Png) {
+        if (files_written_ == 0 && std::all_of(picture.begin(), picture.end(), [](std::uint8_t v) { return v == 0; })) {
+            ++blank_skipped_;  // nothing drawn yet
+            return;
+        }
+        if (files_written_ > 0 && picture == last_file_picture_) ++unchanged_files_;
+        last_file_picture_ = picture;
+    }
     cv::Mat bgr(height, width, CV_8UC3);
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
@@ -243,6 +252,8 @@ nlohmann::ordered_json Ch7301c::metrics() const {
             {"frames_refused", frames_refused_},
             {"last_refusal", last_refusal_},
             {"frames_written", files_written_},
+            {"blank_frames_skipped", blank_skipped_},
+            {"unchanged_files", unchanged_files_},
             {"files", files_},
             {"registers", regs}};
 }

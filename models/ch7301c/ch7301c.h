@@ -12,7 +12,11 @@
 // Pictures: only when PM has DVIL and DVIP set and FPD clear, and the DVI PLL registers (TPCP, TPD,
 // TPF) hold the values for the pixel clock's range (<= 65 MHz: 0x08/0x16/0x60, else 0x06/0x26/0xA0),
 // and IDF is 0..3. Every `every`th picture is written as dvi_<frame>.png (frame number of the
-// scan-out, six digits) or appended to dvi.avi (MJPG), in the run's output folder.
+// scan-out, six digits) or appended to dvi.avi (MJPG), in the run's output folder. PNGs start at
+// the first picture that is not all black (the scan-out runs before the firmware draws); a PNG
+// equal to the one before is still written (its frame is a real scan-out) and counted in
+// `unchanged_files`: the framebuffer did not change in between (the SLAM firmware draws once per
+// keyframe, about 1 s, and every = 30 at 60 Hz samples twice a second).
 #pragma once
 
 #include <array>
@@ -107,7 +111,8 @@ private:
     std::unique_ptr<cv::VideoWriter> video_;
     std::vector<std::string> files_;
     std::uint64_t writes_ = 0, reads_ = 0, ignored_writes_ = 0, frames_in_ = 0, frames_shown_ = 0, frames_refused_ = 0,
-                  files_written_ = 0;
+                  files_written_ = 0, blank_skipped_ = 0, unchanged_files_ = 0;
+    std::vector<std::uint8_t> last_file_picture_;  // the last PNG's picture, to count unchanged ones
     bool refusal_logged_ = false;
 };
 

@@ -124,3 +124,23 @@ TEST(Ch7301c, VideoOutputWritesOneFile) {
     EXPECT_GT(std::filesystem::file_size(b.out_dir + "/dvi.avi"), 1000u);
     EXPECT_FALSE(std::filesystem::exists(b.out_dir + "/dvi_000000.png"));
 }
+
+// PNGs start at the first picture that is not all black, and a PNG equal to the one before is
+// counted as unchanged (the framebuffer was not drawn in between), so a report can say why.
+TEST(Ch7301c, PngsStartAtTheFirstDrawnPictureAndCountRepeats) {
+    DviBench b(Keys{{"ch7301c.every", "1"}});
+    b.configure_chip(0x03);
+    const std::vector<std::uint32_t> black(64 * 48, 0), blue(64 * 48, 0x001F), red(64 * 48, 0x7C00);
+    b.chip->video_frame(0, black, 64, 48, 25.175e6, 60);
+    b.chip->video_frame(1, blue, 64, 48, 25.175e6, 60);
+    b.chip->video_frame(2, blue, 64, 48, 25.175e6, 60);
+    b.chip->video_frame(3, red, 64, 48, 25.175e6, 60);
+    b.chip->video_frame(4, black, 64, 48, 25.175e6, 60);  // drawn black later: a real picture
+    EXPECT_FALSE(std::filesystem::exists(b.out_dir + "/dvi_000000.png"));
+    for (const char* name : {"/dvi_000001.png", "/dvi_000002.png", "/dvi_000003.png", "/dvi_000004.png"})
+        EXPECT_TRUE(std::filesystem::exists(b.out_dir + name)) << name;
+    const auto m = b.chip->metrics();
+    EXPECT_EQ(m["frames_written"], 4u);
+    EXPECT_EQ(m["blank_frames_skipped"], 1u);
+    EXPECT_EQ(m["unchanged_files"], 1u);  // frame 2 repeats frame 1
+}
