@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "core/input_error.h"
+#include "core/number_format.h"
 #include "rtl/ekf/ref/ekf_engine_ref.h"
 #include "rtl/ekf/ref/ekf_keys.h"
 #include "rtl/ekf/ref/ekf_params.h"
@@ -498,8 +499,8 @@ Evaluation evaluate(const MemoryReader& read, std::uint32_t report_address, cons
     m["map"] = landmark_rows;
     if (!plot_path.empty()) {
         write_top_view(plot_path, true_path, estimated_path, plot_landmarks,
-                       fmt::format("{} keyframes, {} landmarks, final pose error {:.0f} mm", kept, landmarks,
-                                   pose_error.values.back()));
+                       fmt::format("{} keyframes, {} landmarks, final pose error {}", kept, landmarks,
+                                   format_si(pose_error.values.back() * 1e-3, "m")));
         m["plot"] = plot_path;
     }
     std::ostringstream summary;
