@@ -34,7 +34,7 @@ static rvp_harris_corner corners[2][CORNER_CAPACITY] RVP_DDR2;
 static rvp_cam_rx_channel cameras[2] = RVP_CAM_RX_CHANNELS;
 
 struct result {
-    uint32_t camera_frame, corners, cycles, stall_cycles;
+    uint32_t capture, corners, cycles, stall_cycles;
 };
 static struct result results[FRAMES][2];
 
@@ -118,7 +118,7 @@ int main(void) {
                 return 5;
             }
             rvp_harris_init(&buffers[i], WIDTH, HEIGHT);
-            results[f][i].camera_frame = c->frames_done - 1;
+            results[f][i].capture = c->frames_done - 1;
             if (rvp_harris_start((uintptr_t)frames[i][c->last_buffer]) != 0) {
                 printf("corner_budget: Harris core busy\n");
                 return 6;
@@ -139,8 +139,8 @@ int main(void) {
     for (unsigned f = 0; f < FRAMES; ++f)
         for (unsigned i = 0; i < 2; ++i) {
             const struct result* r = &results[f][i];
-            printf("frame %u %s (camera frame %lu): %lu corners, %lu cycles, %lu stalled\n", f, cameras[i].name,
-                   (unsigned long)r->camera_frame, (unsigned long)r->corners, (unsigned long)r->cycles,
+            printf("%s capture %lu (pair %u): %lu corners, %lu cycles, %lu stalled\n", cameras[i].name,
+                   (unsigned long)r->capture, f, (unsigned long)r->corners, (unsigned long)r->cycles,
                    (unsigned long)r->stall_cycles);
             if (r->corners == 0) failures++;
         }

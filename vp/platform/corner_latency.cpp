@@ -74,6 +74,7 @@ CornerLatencyReport build_corner_latency(const std::vector<CapturedFrame>& captu
         FrameLatency f;
         f.camera = c.camera;
         f.index = c.index;
+        f.capture = c.capture;
         f.vsync = c.vsync;
         f.readout = c.last_byte - c.vsync;
         f.capture_writes = c.written - c.last_byte;
@@ -129,7 +130,7 @@ nlohmann::ordered_json CornerLatencyReport::to_json() const {
     for (const Column& col : columns()) mean[std::string(col.name) + "_s"] = 0.0;
     double mean_total = 0, mean_core = 0, mean_pixels_per_clock = 0, mean_image_pixels_per_clock = 0;
     for (const FrameLatency& f : frames) {
-        nlohmann::ordered_json row = {{"camera", f.camera}, {"frame", f.index}};
+        nlohmann::ordered_json row = {{"camera", f.camera}, {"frame", f.index}, {"capture", f.capture}};
         sc_core::sc_time sum;
         for (const Column& col : columns()) {
             row[std::string(col.name) + "_s"] = seconds(col.get(f));
@@ -176,11 +177,11 @@ nlohmann::ordered_json CornerLatencyReport::to_json() const {
 std::string CornerLatencyReport::table() const {
     if (frames.empty()) return "";
     std::string out = "corner budget per frame (us):\n";
-    out += fmt::format("  {:<10} {:>5}", "camera", "frame");
+    out += fmt::format("  {:<10} {:>5} {:>8}", "camera", "frame", "capture#");
     for (const Column& col : columns()) out += fmt::format(" {:>8}", col.short_name);
     out += fmt::format(" {:>9} {:>8} {:>6} {:>6}\n", "total", "corners", "px/clk", "img/clk");
     for (const FrameLatency& f : frames) {
-        out += fmt::format("  {:<10} {:>5}", f.camera, f.index);
+        out += fmt::format("  {:<10} {:>5} {:>8}", f.camera, f.index, f.capture);
         for (const Column& col : columns()) out += fmt::format(" {:>8.1f}", us(col.get(f)));
         out += fmt::format(" {:>9.1f} {:>8} {:>6.3f} {:>6.3f}\n", us(f.total), f.corners, f.pixels_per_clock,
                            f.image_pixels_per_clock);

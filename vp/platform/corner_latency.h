@@ -19,7 +19,8 @@ namespace rvp {
 // One frame the capture DMA finished writing (or dropped).
 struct CapturedFrame {
     std::string camera;          // "cam_left", "cam_right"
-    std::uint64_t index = 0;     // frame number of that camera
+    std::uint64_t index = 0;     // frame number of that camera (its VSYNCs from 0)
+    std::uint64_t capture = 0;   // frames the receiver completed before this one (FRAME_COUNT): the firmware's number
     std::uint32_t buffer = 0;    // CPU-view address of the frame buffer
     sc_core::sc_time vsync;      // frame start on the DVP
     sc_core::sc_time last_byte;  // last pixel byte on the DVP
@@ -29,7 +30,8 @@ struct CapturedFrame {
 
 struct FrameLatency {
     std::string camera;
-    std::uint64_t index = 0;
+    std::uint64_t index = 0;    // the camera's frame number (from 0)
+    std::uint64_t capture = 0;  // the receiver's capture number (from 0), as the firmware counts
     sc_core::sc_time vsync;
     // Stages in order; their sum is `total`.
     sc_core::sc_time readout, capture_writes, core_start_wait, stage1, intermediate_store, stage2, nms, result_write,

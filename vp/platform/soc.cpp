@@ -233,11 +233,14 @@ nlohmann::ordered_json Soc::tlm_check() const {
 
 CornerLatencyReport Soc::corner_latency() const {
     std::vector<CapturedFrame> captures;
-    for (const CamRx* rx : {&cam_rx_left, &cam_rx_right})
+    for (const CamRx* rx : {&cam_rx_left, &cam_rx_right}) {
+        std::uint64_t completed = 0;  // FRAME_COUNT before this capture: the firmware's number for it
         for (const CaptureRecord& r : rx->records()) {
             CapturedFrame f;
             f.camera = rx == &cam_rx_left ? "cam_left" : "cam_right";
             f.index = r.camera_frame;
+            f.capture = completed;
+            completed += r.outcome == CaptureRecord::Outcome::Done;
             f.buffer = static_cast<std::uint32_t>(r.address);
             f.vsync = r.frame_start;
             f.last_byte = r.last_dvp_byte;
@@ -245,6 +248,7 @@ CornerLatencyReport Soc::corner_latency() const {
             f.dropped = r.outcome != CaptureRecord::Outcome::Done;
             captures.push_back(f);
         }
+    }
     return build_corner_latency(captures, harris.runs());
 }
 
