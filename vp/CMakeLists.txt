@@ -17,7 +17,7 @@ target_link_libraries(rvp_platform PUBLIC rvp_ekf_ref rvp_cpu rvp_bus rvp_memory
                       rvp_i2c rvp_ch7301c rvp_dvi_out rvp_xbee rvp_world_sources)
 
 add_library(rvp_replay STATIC replay/replay.cpp replay/replay_csv.cpp)
-target_link_libraries(rvp_replay PUBLIC rvp_scenario rvp_world rvp_harris_ref rvp_stereo_ref rvp_ekf_ref rvp_sha256
+target_link_libraries(rvp_replay PUBLIC rvp_scenario rvp_world rvp_harris_ref rvp_stereo_ref rvp_ekf_ref rvp_sha256 rvp_html_report
                                          ${OpenCV_LIBS})
 
 # The SLAM firmware's link to the VP: its parameters from the scenario, its report against the ground truth.

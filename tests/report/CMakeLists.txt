@@ -13,7 +13,9 @@ add_test(NAME report.run_corner_budget_ideal
 add_test(NAME report.run_door_approach_tlm
          COMMAND robot-vp run ${CMAKE_SOURCE_DIR}/scenarios/door_approach.yaml --set harris.model=tlm
                  --set ekf.model=tlm --out ${RVP_REPORT_RUNS}/door_approach_tlm --quiet)
-set_tests_properties(report.run_corner_budget_ideal report.run_door_approach_tlm
+add_test(NAME report.replay_door_replay
+         COMMAND robot-vp replay ${CMAKE_SOURCE_DIR}/scenarios/door_replay.yaml --out ${RVP_REPORT_RUNS}/door_replay)
+set_tests_properties(report.run_corner_budget_ideal report.run_door_approach_tlm report.replay_door_replay
                      PROPERTIES FIXTURES_SETUP report_runs TIMEOUT 600 LABELS report)
 
 add_library(rvp_report_test_support INTERFACE)
@@ -63,3 +65,6 @@ rvp_cli_test(report.wave_reversed 2 "--wave 'harris:5..2': the window ends befor
              run ${CMAKE_SOURCE_DIR}/scenarios/corner_budget.yaml --out ${RVP_WAVE_BAD} --wave harris:5..2)
 rvp_cli_test(report.wave_needs_rtl 2 "--set harris.model=tlm: --wave harris records the Verilated core's signals, but harris.model is 'tlm'"
              run ${CMAKE_SOURCE_DIR}/scenarios/corner_budget.yaml --out ${RVP_WAVE_BAD} --wave harris --set harris.model=tlm)
+
+# The SLAM top view: metre ticks and the enlarged box of a short path.
+rvp_add_gtest(test_top_view SOURCES test_top_view.cpp LIBS rvp_slam_link)

@@ -2,6 +2,7 @@
 // headless Chromium.
 #pragma once
 
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -57,6 +58,23 @@ inline std::vector<std::string> texts(const std::string& chart, const std::strin
     const std::regex element("<text class=\"" + css_class + "\"[^>]*>([^<]*)</text>");
     for (std::sregex_iterator it(chart.begin(), chart.end(), element), end; it != end; ++it)
         out.push_back((*it)[1].str());
+    return out;
+}
+
+// What a page shows as text: the markup without tags, style sheets and scripts (attributes such as
+// data: URIs are not text a reader sees).
+inline std::string rendered_text(const std::string& page) {
+    static const std::regex hidden("<(style|script)[^>]*>[\\s\\S]*?</\\1>");
+    static const std::regex tag("<[^>]*>");
+    return std::regex_replace(std::regex_replace(page, hidden, " "), tag, " ");
+}
+
+// Numbers in exponent notation (9.92299e+06, 5.12986e-09, 1e-3) in `text`: the reports show none.
+inline std::vector<std::string> exponent_numbers(const std::string& text) {
+    std::vector<std::string> out;
+    static const std::regex exponent("[0-9.]+[eE][-+]?[0-9]+");
+    for (std::sregex_iterator it(text.begin(), text.end(), exponent), end; it != end; ++it)
+        if (std::isdigit(static_cast<unsigned char>(it->str()[0]))) out.push_back(it->str());
     return out;
 }
 

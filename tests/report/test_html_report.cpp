@@ -8,6 +8,7 @@
 #include "core/output_file.h"
 #include "tests/report/report_test_support.h"
 #include "vp/report/html_report.h"
+#include "vp/report/replay_html_report.h"
 
 namespace {
 
@@ -96,8 +97,8 @@ TEST(HtmlReport, StackedBarsAreProportionalToTheStages) {
     // A stage zero in every frame is not drawn but named.
     EXPECT_TRUE(segment_widths(chart, "stage2").empty());
     EXPECT_NE(chart.find("Zero in every row (not drawn): stage2."), std::string::npos);
-    EXPECT_EQ(texts(chart, "rowlabel"), (std::vector<std::string>{"left #1", "right #1"}));
-    EXPECT_EQ(texts(chart, "total"), (std::vector<std::string>{"31 ms", "32 ms"}));
+    EXPECT_EQ(texts(chart, "rowlabel"), (std::vector<std::string>{"left frame 1", "right frame 1"}));
+    EXPECT_EQ(texts(chart, "total"), (std::vector<std::string>{"31.0 ms", "32.0 ms"}));
     // The second chart leaves the sensor readout out.
     const std::string later = figure(page, "corner-latency-after-readout");
     EXPECT_TRUE(segment_widths(later, "readout").empty());
@@ -110,8 +111,8 @@ TEST(HtmlReport, ShowsVerdictsAndCpuShare) {
     EXPECT_NE(page.find("<p>1 of 2 hold.</p>"), std::string::npos);
     EXPECT_EQ(count(page, "<tr class=\"pass\">"), 1u);
     EXPECT_EQ(count(page, "<tr class=\"fail\">"), 1u);
-    EXPECT_NE(page.find("busy 25.00 %"), std::string::npos);
-    EXPECT_NE(page.find("WFI 75.00 %"), std::string::npos);
+    EXPECT_NE(page.find("busy 25.0 %"), std::string::npos);
+    EXPECT_NE(page.find("WFI 75.0 %"), std::string::npos);
     // A model without keys still appears in the configuration.
     EXPECT_NE(page.find("<h3>plic</h3>\n<p class=\"note\">(no keys)</p>"), std::string::npos);
 }
@@ -192,6 +193,97 @@ TEST(HtmlReport, WritesTheFileAndLinksItsNeighbours) {
     // Unknown kinds and the page itself are not listed.
     EXPECT_EQ(page.find("notes.bin"), std::string::npos);
     EXPECT_EQ(page.find("href=\"report.html\""), std::string::npos);
+}
+
+// Figures read in engineering notation with units, and the page's text has no exponent anywhere.
+TEST(HtmlReport, NumbersReadInEngineeringNotation) {
+    ordered_json r = two_frame_report();
+    r["metrics"]["cpu"] = {{"instructions", 52992410}, {"cycles", 742752013},     {"cpi", 14.016196149599537},
+                           {"busy_cpi", 2.152419},     {"wfi_cycles", 628689723}, {"wfi_time_s", 0.75}};
+    r["metrics"]["ddr2"] = {{"bytes_read", 272400896}, {"mean_read_ns", 90.99049758285655}};
+    r["metrics"]["dvi_out"] = {{"frame_rate_hz", 59.94047619047619}, {"odd_figure", 9.92299e+06}};
+    r["metrics"]["slam"] = {{"status", "finished"},
+                            {"final_heading_error_deg", 5.129862178733586e-09},
+                            {"predict_s", 5.12986e-09},
+                            {"final_pose_error_mm", 0.04607106435710751}};
+    const std::string page = rvp::render_html_report(r, "");
+    const std::string text = rendered_text(page);
+    EXPECT_EQ(exponent_numbers(text), std::vector<std::string>{});
+    for (const char* shown : {"743 M", "53.0 M", "14.0", "272 MB", "91.0 ns", "59.9 Hz", "9.92 M", "5.13 ns",
+                              "46.1 \u00b5m", "0.000\u00b0"})
+        EXPECT_NE(text.find(shown), std::string::npos) << shown;
+    EXPECT_NE(page.find("<p id=\"cpu-cpi\">Cycles per instruction: 2.15 busy (cycles outside WFI), 14.0 over the "
+                        "whole run.</p>"),
+              std::string::npos);
+}
+
+TEST(HtmlReport, FrameLabelsNameTheCaptureTheFirmwareCounts) {
+    ordered_json r = two_frame_report();
+    r["metrics"]["corner_latency"]["frames"][0]["capture"] = 0;
+    r["metrics"]["corner_latency"]["frames"][1]["capture"] = 0;
+    const std::string chart = figure(rvp::render_html_report(r, ""), "corner-latency-chart");
+    EXPECT_EQ(texts(chart, "rowlabel"),
+              (std::vector<std::string>{"left frame 1, capture 0", "right frame 1, capture 0"}));
+}
+
+ordered_json replay_report(bool truth) {
+    ordered_json frames = ordered_json::array();
+    for (int k = 0; k < 3; ++k) {
+        ordered_json f = {{"frame", k},
+                          {"overlay", nullptr},
+                          {"corners_left", 26 - k},
+                          {"corners_right", 26},
+                          {"matched", 25 - k},
+                          {"triangulated", 24 - k},
+                          {"dropped_before_triangulation", 1},
+                          {"landmarks", 24 + k},
+                          {"matches", ordered_json::array({{{"disparity", 40.0}, {"probability", 0.5}},
+                                                           {{"disparity", 50.0}, {"probability", 0.7}}})}};
+        if (truth) {
+            f["pose_error_mm"] = 1.5e-5 * k;
+            f["designed_corners"] =
+                ordered_json::array({{{"corner", "a"}, {"error_mm", 8.0}}, {{"corner", "b"}, {"error_mm", 12.0}}});
+        }
+        frames.push_back(f);
+    }
+    ordered_json replay = {{"frames", 3},
+                           {"corners_left", {{"min", 24.0}, {"mean", 25.0}, {"max", 26.0}}},
+                           {"matched", {{"min", 23.0}, {"mean", 24.0}, {"max", 25.0}}},
+                           {"landmarks", 26}};
+    if (truth) replay["pose_error_mm"] = {{"min", 0.0}, {"mean", 1.5e-5}, {"max", 3e-5}};
+    return {{"source", {{"name", truth ? "door_replay" : "chessboards"}, {"path", "x"}}},
+            {"metrics", {{"replay", replay}}},
+            {"warnings", ordered_json::array()},
+            {"frames", frames},
+            {"expectations", ordered_json::array()},
+            {"verdict", "pass"}};
+}
+
+TEST(ReplayHtmlReport, ShowsPerFrameCountsAndErrorsAgainstTruth) {
+    const std::string page = rvp::render_replay_html_report(replay_report(true), "");
+    for (const char* id : {"summary", "expectations", "frames"})
+        EXPECT_NE(page.find(std::string("<section id=\"") + id + "\">"), std::string::npos) << id;
+    EXPECT_NE(page.find("None asked for"), std::string::npos);
+    EXPECT_EQ(page.find(" of 0 hold"), std::string::npos);
+    EXPECT_NE(page.find("id=\"replay-counts\""), std::string::npos);
+    // One row per frame plus the heading; the errors' columns because the source has ground truth.
+    const std::size_t table = page.find("id=\"replay-frames\"");
+    ASSERT_NE(table, std::string::npos);
+    EXPECT_EQ(count(page.substr(table, page.find("</table>", table) - table), "<tr>"), 4u);
+    EXPECT_NE(page.find("<th>pose error</th>"), std::string::npos);
+    const std::string text = rendered_text(page);
+    EXPECT_EQ(exponent_numbers(text), std::vector<std::string>{});
+    EXPECT_NE(text.find("30.0 nm"), std::string::npos);  // the largest pose error, 3e-5 mm
+    EXPECT_NE(text.find("10.0 mm"), std::string::npos);  // the designed corners' mean error
+    EXPECT_NE(text.find("24 / 25 / 26"), std::string::npos);
+    EXPECT_NE(page.find("Content-Security-Policy"), std::string::npos);
+    EXPECT_EQ(page.find("<script"), std::string::npos);
+}
+
+TEST(ReplayHtmlReport, ADirectorySourceSaysItHasNoGroundTruth) {
+    const std::string page = rvp::render_replay_html_report(replay_report(false), "");
+    EXPECT_NE(page.find("no ground truth"), std::string::npos);
+    EXPECT_EQ(page.find("<th>pose error</th>"), std::string::npos);
 }
 
 }  // namespace

@@ -8,7 +8,9 @@
 #include <gtest/gtest.h>
 
 #include "tests/report/report_test_support.h"
+#include "core/number_format.h"
 #include "vp/report/html_report.h"
+#include "vp/report/replay_html_report.h"
 
 namespace {
 
@@ -27,11 +29,16 @@ std::string render_run(const std::string& run, ordered_json& report) {
     return read_text(kRuns / run / "report.html");
 }
 
-// Seconds as the chart labels them (4 significant digits in ms/us), to compare a bar with the report.
-std::string chart_seconds(double s) {
-    if (s >= 1) return fmt::format("{:.4g} s", s);
-    if (s >= 1e-3) return fmt::format("{:.4g} ms", s * 1e3);
-    return fmt::format("{:.4g} \u00b5s", s * 1e6);
+// Seconds as the chart labels them (core/number_format.h), to compare a bar with the report.
+std::string chart_seconds(double s) { return rvp::format_seconds(s); }
+
+// The replay's report.html as replay wrote it, re-rendered from its report.json beside it.
+std::string render_replay(ordered_json& report) {
+    const fs::path json = kRuns / "door_replay" / "report.json";
+    if (!fs::exists(json)) ADD_FAILURE() << json << " is missing: the report.replay_door_replay fixture did not run";
+    report = read_json(json);
+    rvp::write_replay_html_report((kRuns / "door_replay" / "report.html").string(), report);
+    return read_text(kRuns / "door_replay" / "report.html");
 }
 
 void expect_sections(const std::string& page, std::initializer_list<const char*> ids) {
@@ -84,6 +91,28 @@ TEST(HtmlReportRuns, DoorApproachShowsTimelineTopViewAndDdr2Rows) {
     EXPECT_NE(page.find("row hits"), std::string::npos);
 }
 
+TEST(HtmlReportRuns, ReplayShowsEveryFrameItsOverlaysAndErrors) {
+    ordered_json report;
+    const std::string page = render_replay(report);
+    expect_sections(page, {"summary", "expectations", "frames", "overlays"});
+    const ordered_json& frames = report["frames"];
+    ASSERT_GT(frames.size(), 0u);
+    const std::size_t table = page.find("id=\"replay-frames\"");
+    ASSERT_NE(table, std::string::npos);
+    EXPECT_EQ(count(page.substr(table, page.find("</table>", table) - table), "<tr>"), frames.size() + 1);
+    // Each row's counts are the report's, frame numbers from 0.
+    for (const ordered_json& f : frames)
+        EXPECT_NE(page.find("<tr><td class=\"num\">" + std::to_string(f["frame"].get<int>()) +
+                            "</td><td class=\"num\">" + std::to_string(f["corners_left"].get<int>()) + "</td>"),
+                  std::string::npos)
+            << "frame " << f["frame"];
+    // A rendered world has ground truth: the pose and designed corner errors are shown.
+    EXPECT_NE(page.find("<th>pose error</th>"), std::string::npos);
+    EXPECT_NE(page.find("final pose error"), std::string::npos);
+    EXPECT_NE(page.find("src=\"data:image/png;base64,iVBORw0KGgo"), std::string::npos);
+    EXPECT_NE(page.find("<a href=\"frames/frame_0000.png\">0</a>"), std::string::npos);
+}
+
 class HtmlReportInBrowser : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(HtmlReportInBrowser, LoadsWithoutConsoleErrors) {
@@ -96,10 +125,28 @@ TEST_P(HtmlReportInBrowser, LoadsWithoutConsoleErrors) {
     const BrowserLoad load = load_in_browser(*browser, kRuns / run / "report.html", kRuns / (run + "_browser"));
     ASSERT_EQ(load.exit_status, 0) << "chromium failed; see " << (kRuns / (run + "_browser") / "browser.log");
     for (const auto& line : load.console) ADD_FAILURE() << "console: " << line;
-    // The DOM the browser built has the sections and the charts.
+    // The DOM the browser built has the sections and the charts, and its text no exponents.
     for (const char* id : {"scenario", "expectations", "corner-latency", "ddr2", "cpu", "config"})
         EXPECT_NE(load.dom.find(std::string("<section id=\"") + id + "\">"), std::string::npos) << id;
     EXPECT_NE(load.dom.find("<svg class=\"bars\""), std::string::npos);
+    EXPECT_EQ(exponent_numbers(rendered_text(load.dom)), std::vector<std::string>{});
+    EXPECT_NE(load.dom.find("id=\"cpu-cpi\""), std::string::npos);
+}
+
+TEST(ReplayReportInBrowser, LoadsWithoutConsoleErrorsAndShowsNoExponents) {
+    const auto browser = chromium();
+    if (!browser)
+        GTEST_SKIP() << "chromium is not installed (Debian package chromium): the headless-browser check is skipped";
+    ordered_json report;
+    render_replay(report);
+    const BrowserLoad load =
+        load_in_browser(*browser, kRuns / "door_replay" / "report.html", kRuns / "door_replay_browser");
+    ASSERT_EQ(load.exit_status, 0) << "chromium failed; see " << (kRuns / "door_replay_browser" / "browser.log");
+    for (const auto& line : load.console) ADD_FAILURE() << "console: " << line;
+    for (const char* id : {"summary", "expectations", "frames", "overlays"})
+        EXPECT_NE(load.dom.find(std::string("<section id=\"") + id + "\">"), std::string::npos) << id;
+    EXPECT_NE(load.dom.find("id=\"replay-counts\""), std::string::npos);
+    EXPECT_EQ(exponent_numbers(rendered_text(load.dom)), std::vector<std::string>{});
 }
 
 INSTANTIATE_TEST_SUITE_P(Runs, HtmlReportInBrowser, ::testing::Values("corner_budget_ideal", "door_approach_tlm"),

@@ -273,18 +273,8 @@ int replay(const replay::Options& options) {
     const config::Registry registry = platform_registry();
     try {
         const replay::Result r = replay::run(options, registry);
-        const auto& m = r.report["metrics"]["replay"];
-        std::printf("robot-vp: replay %s: %d frames; corners left %s right %s; matched %s; triangulated %s\n",
-                    r.report["source"]["name"].get<std::string>().c_str(), m["frames"].get<int>(),
-                    m["corners_left"].dump().c_str(), m["corners_right"].dump().c_str(), m["matched"].dump().c_str(),
-                    m["triangulated"].dump().c_str());
+        std::fputs(replay::summary(r).c_str(), stdout);
         print_warnings(r.report["warnings"]);
-        for (const auto& e : r.report["expectations"])
-            std::printf("  %s  %s (value: %s)\n", e["verdict"] == "pass" ? "PASS" : "FAIL",
-                        e["expectation"].get<std::string>().c_str(), e["value"].dump().c_str());
-        std::printf("robot-vp: %zu/%zu expectations hold; report %s/report.json\n",
-                    r.report["expectations"].size() - r.failed_expectations, r.report["expectations"].size(),
-                    r.out_dir.c_str());
         return r.failed_expectations ? ExpectationFailed : Pass;
     } catch (const InputError& e) {
         print_error(e.what());

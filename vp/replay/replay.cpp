@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/input_error.h"
+#include "core/number_format.h"
 #include "core/output_file.h"
 #include "core/sha256.h"
 #include "rtl/ekf/ref/camera_measurement.h"
@@ -23,6 +24,7 @@
 #include "rtl/stereo/ref/stereo_keys.h"
 #include "rtl/stereo/ref/stereo_matcher.h"
 #include "rtl/stereo/ref/triangulation.h"
+#include "vp/report/replay_html_report.h"
 #include "vp/scenario/scenario.h"
 #include "vp/world/renderer.h"
 
@@ -254,7 +256,47 @@ nlohmann::ordered_json calibration_json(const Sequence& seq, const Options& opti
     return out;
 }
 
+// "25-26 (mean 25.9)" from a {min, mean, max} summary; "26" when all frames agree.
+std::string range_text(const nlohmann::ordered_json& summary, std::string (*format)(double)) {
+    if (!summary.is_object()) return "none";
+    const double lo = summary["min"].get<double>(), hi = summary["max"].get<double>();
+    if (lo == hi) return format(lo);
+    return format(lo) + "-" + format(hi) + " (mean " + format(summary["mean"].get<double>()) + ")";
+}
+
+std::string millimetres(double mm) { return format_si(mm * 1e-3, "m"); }  // 0.0337 mm: "33.7 µm"
+
 }  // namespace
+
+std::string summary(const Result& result) {
+    const auto& m = result.report["metrics"]["replay"];
+    std::string out = "robot-vp: replay " + result.report["source"]["name"].get<std::string>() + ": " +
+                      std::to_string(m["frames"].get<int>()) + " frames; corners left " +
+                      range_text(m["corners_left"], format_number) + ", right " +
+                      range_text(m["corners_right"], format_number) + "; matched " +
+                      range_text(m["matched"], format_number) + "; triangulated " +
+                      range_text(m["triangulated"], format_number);
+    if (m.contains("pose_error_mm") && m["pose_error_mm"].is_object())
+        out += "; pose error mean " + millimetres(m["pose_error_mm"]["mean"].get<double>()) + ", max " +
+               millimetres(m["pose_error_mm"]["max"].get<double>()) + "; designed corners found " +
+               std::to_string(m["designed_corners_found"].get<int>()) + "/" +
+               std::to_string(m["designed_corners_visible"].get<int>());
+    out += "\n";
+    const auto& expectations = result.report["expectations"];
+    for (const auto& e : expectations) {
+        const auto& value = e["value"];
+        out += std::string("  ") + (e["verdict"] == "pass" ? "PASS" : "FAIL") + "  " +
+               e["expectation"].get<std::string>() +
+               " (value: " + (value.is_number_float() ? format_number(value.get<double>()) : value.dump()) + ")\n";
+    }
+    const std::string held =
+        expectations.empty()
+            ? "no expectations"
+            : std::to_string(expectations.size() - static_cast<std::size_t>(result.failed_expectations)) + "/" +
+                  std::to_string(expectations.size()) + " expectations hold";
+    return out + "robot-vp: replay: " + held + "; report " + (fs::path(result.out_dir) / "report.json").string() +
+           ", " + (fs::path(result.out_dir) / "report.html").string() + "\n";
+}
 
 Result run(const Options& options, const config::Registry& registry) {
     config::Settings settings(registry);
@@ -460,6 +502,7 @@ Result run(const Options& options, const config::Registry& registry) {
                      {"verdict", result.failed_expectations ? "fail" : "pass"},
                      {"host", {{"wall_time_s", wall}, {"frames", host_frames}}}};
     write_output_file((fs::path(out) / "report.json").string(), result.report.dump(2) + "\n", "replay report");
+    write_replay_html_report((fs::path(out) / "report.html").string(), result.report);
     if (options.csv) write_csv_tables(out, frames);
     return result;
 }

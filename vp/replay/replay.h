@@ -35,6 +35,10 @@ stereo::StereoCalibration calibration_of(const world::StereoRig& rig);
 // Throws rvp::InputError for bad input (the CLI maps them to exit code 2).
 Result run(const Options& options, const config::Registry& registry);
 
+// What the terminal shows after a replay: one line of per-frame counts (and errors against ground
+// truth when the source has it), each expectation, and how many hold (or that none were asked for).
+std::string summary(const Result& result);
+
 // The CSV files --csv writes into `dir`, one row per item of the report's frames (corners,
 // matches, points, dropped) and one per frame (frames.csv): the same values as report.json.
 void write_csv_tables(const std::string& dir, const nlohmann::ordered_json& frames);

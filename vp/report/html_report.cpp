@@ -12,6 +12,7 @@
 
 #include <fmt/core.h>
 
+#include "core/number_format.h"
 #include "core/output_file.h"
 
 namespace rvp {
@@ -89,34 +90,38 @@ std::string text(const Json& object, const char* key) {
     return v.dump();
 }
 
-// Seconds in the unit that keeps 1 to 3 digits before the point.
-std::string format_seconds(double s) {
-    const double a = std::fabs(s);
-    if (a == 0) return "0 s";
-    if (a >= 1) return fmt::format("{:.4g} s", s);
-    if (a >= 1e-3) return fmt::format("{:.4g} ms", s * 1e3);
-    if (a >= 1e-6) return fmt::format("{:.4g} \u00b5s", s * 1e6);
-    return fmt::format("{:.4g} ns", s * 1e9);
-}
-
 bool ends_with(std::string_view s, std::string_view tail) {
     return s.size() >= tail.size() && s.substr(s.size() - tail.size()) == tail;
 }
 
-// A JSON value as a reader wants it: strings bare, seconds in a readable unit for keys ending in _s.
+// A figure in the unit its key names (report.json's convention: duration_s, rate_Hz, error_mm,
+// bytes_read), in engineering notation (core/number_format.h); keys without a unit as plain numbers.
+std::string format_figure(double v, std::string_view key) {
+    if (ends_with(key, "_s")) return format_seconds(v);
+    if (ends_with(key, "_ms")) return format_seconds(v * 1e-3);
+    if (ends_with(key, "_us")) return format_seconds(v * 1e-6);
+    if (ends_with(key, "_ns")) return format_seconds(v * 1e-9);
+    if (ends_with(key, "_ps")) return format_seconds(v * 1e-12);
+    if (ends_with(key, "_hz") || ends_with(key, "_Hz")) return format_hertz(v);
+    if (ends_with(key, "_mm")) return format_si(v * 1e-3, "m");
+    if (ends_with(key, "bytes") || key.rfind("bytes_", 0) == 0) return format_bytes(v);  // bytes_read
+    if (ends_with(key, "_fraction")) return format_percent(v);
+    // Degrees stay degrees to a thousandth (a prefix on an angle reads oddly).
+    if (ends_with(key, "_deg")) return fmt::format("{:.3f}\u00b0", v);
+    return format_number(v);
+}
+
+// A JSON value as a reader wants it: strings bare, numbers as format_figure makes them for `key`.
 std::string format_value(const Json& v, std::string_view key = {}) {
     if (v.is_string()) return v.get<std::string>();
-    if (v.is_number_float()) {
-        if (ends_with(key, "_s")) return format_seconds(v.get<double>());
-        return fmt::format("{:.6g}", v.get<double>());
-    }
-    if (v.is_number() || v.is_boolean() || v.is_null()) return v.dump();
+    if (v.is_number()) return format_figure(v.get<double>(), key);
+    if (v.is_boolean() || v.is_null()) return v.dump();
     if (v.is_array()) {
         bool scalars = v.size() <= 8;
         for (const Json& e : v) scalars = scalars && !e.is_structured();
         if (!scalars) return fmt::format("[{} entries]", v.size());
         std::string out = "[";
-        for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + format_value(v[i]);
+        for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + format_value(v[i], key);
         return out + "]";
     }
     return v.dump();
@@ -239,14 +244,15 @@ std::string share_bar(const std::string& id, const std::vector<std::pair<std::st
         if (w <= 0) continue;
         out += fmt::format(
             "<rect class=\"seg\" x=\"{:.3f}\" y=\"0\" width=\"{:.3f}\" height=\"{}\" fill=\"{}\">"
-            "<title>{}: {:.2f} %</title></rect>",
-            x, w, height, stage_colour(i), html_escape(parts[i].first), 100 * std::max(0.0, parts[i].second) / total);
+            "<title>{}: {}</title></rect>",
+            x, w, height, stage_colour(i), html_escape(parts[i].first),
+            format_percent(std::max(0.0, parts[i].second) / total));
         x += w;
     }
     out += "</svg><div class=\"legend\">";
     for (std::size_t i = 0; i < parts.size(); ++i)
-        out += fmt::format("<span><i style=\"background:{}\"></i>{} {:.2f} %</span>", stage_colour(i),
-                           html_escape(parts[i].first), 100 * std::max(0.0, parts[i].second) / total);
+        out += fmt::format("<span><i style=\"background:{}\"></i>{} {}</span>", stage_colour(i),
+                           html_escape(parts[i].first), format_percent(std::max(0.0, parts[i].second) / total));
     return out + "</div>\n";
 }
 
@@ -356,7 +362,9 @@ std::string config_section(const Json& report) {
 std::string frame_label(const Json& row) {
     std::string camera = text(row, "camera");
     if (camera.rfind("cam_", 0) == 0) camera = camera.substr(4);
-    return camera + " #" + text(row, "frame");
+    // The camera's frame number and, when known, the receiver's capture number the firmware prints.
+    const std::string capture = has_number(row, "capture") ? ", capture " + text(row, "capture") : "";
+    return camera + " frame " + text(row, "frame") + capture;
 }
 
 std::string corner_latency_section(const Json& metrics) {
@@ -391,7 +399,9 @@ std::string corner_latency_section(const Json& metrics) {
                               "The same without the sensor's readout (what the capture path, DDR2 and the cores add)",
                               later_stages, after_readout, stages.size() - later_stages.size());
     // The numbers behind the chart, in microseconds for easy comparison.
-    out += "<details><summary>Per-frame table (\u00b5s)</summary>\n<table class=\"records\">\n<tr><th>frame</th>";
+    out +=
+        "<details><summary>Per-frame table (\u00b5s)</summary>\n<table class=\"records\">\n<tr><th>camera, frame, "
+        "capture</th>";
     for (const auto& s : stages) out += "<th>" + html_escape(stage_label(s)) + "</th>";
     out +=
         "<th>core</th><th>total</th><th>corners</th><th>cycles</th><th>pixels/clock</th><th>image "
@@ -540,6 +550,10 @@ std::string cpu_section(const Json& metrics) {
                            format_seconds(simulated - wfi), format_seconds(wfi), format_seconds(simulated));
         out += share_bar("cpu-share", {{"busy", simulated - wfi}, {"WFI", wfi}});
     }
+    if (has_number(cpu, "cpi") && has_number(cpu, "busy_cpi"))
+        out += "<p id=\"cpu-cpi\">Cycles per instruction: " + html_escape(format_number(number(cpu, "busy_cpi"))) +
+               " busy (cycles outside WFI), " + html_escape(format_number(number(cpu, "cpi"))) +
+               " over the whole run.</p>\n";
     Json scalars = Json::object();
     for (const auto& [key, value] : cpu.items())
         if (!value.is_structured()) scalars[key] = value;
@@ -600,7 +614,24 @@ std::string file_kind(const fs::path& p) {
     return "";
 }
 
-std::string files_section(const std::string& run_dir, const std::string& self) {
+// Why consecutive DVI PNGs can be equal: the scan-out repeats a framebuffer the firmware did not
+// redraw (ch7301c counts them), and why the first one may come late (black frames are not written).
+std::string dvi_note(const Json& metrics) {
+    const Json& chip = member(metrics, "ch7301c");
+    if (number(chip, "frames_written") <= 0) return "";
+    std::string out;
+    if (number(chip, "unchanged_files") > 0)
+        out += fmt::format(
+            "{} of the {} DVI PNGs equal the one before: the framebuffer did not change in between (the firmware "
+            "draws less often than ch7301c.every samples the scan-out). ",
+            text(chip, "unchanged_files"), text(chip, "frames_written"));
+    if (number(chip, "blank_frames_skipped") > 0)
+        out += fmt::format("The first {} sampled frame(s) were all black (nothing drawn yet) and are not written.",
+                           text(chip, "blank_frames_skipped"));
+    return out.empty() ? "" : "<p class=\"note\" id=\"dvi-note\">" + html_escape(out) + "</p>\n";
+}
+
+std::string files_section(const std::string& run_dir, const std::string& self, const Json& metrics) {
     if (run_dir.empty()) return "";
     std::vector<fs::path> files;
     std::error_code ec;
@@ -611,7 +642,7 @@ std::string files_section(const std::string& run_dir, const std::string& self) {
         files.push_back(p);
     }
     std::sort(files.begin(), files.end());
-    std::string out = section_start("files", "Files of this run");
+    std::string out = section_start("files", "Files of this run") + dvi_note(metrics);
     if (files.empty()) return out + "<p class=\"note\">No other files next to this report.</p>\n</section>\n";
     out += "<table class=\"records\">\n<tr><th>file</th><th>what</th><th>size</th></tr>\n";
     for (const fs::path& p : files) {
@@ -619,12 +650,14 @@ std::string files_section(const std::string& run_dir, const std::string& self) {
         const auto size = fs::file_size(p, size_ec);
         const std::string name = p.filename().string();
         out += "<tr><td><a href=\"" + url_encode(name) + "\">" + html_escape(name) + "</a></td>" + cell(file_kind(p)) +
-               num_cell(size_ec ? "?" : fmt::format("{} bytes", size)) + "</tr>\n";
+               num_cell(size_ec ? "?" : format_bytes(static_cast<double>(size))) + "</tr>\n";
     }
     return out + "</table>\n</section>\n";
 }
 
-const char* style_sheet() {
+}  // namespace
+
+const char* report_style_sheet() {
     return R"(body{font-family:system-ui,sans-serif;margin:1.5em auto;max-width:1250px;color:#222;padding:0 1em}
 h1{font-size:1.5em;margin-bottom:.2em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:1.6em}
 h3{font-size:1em;margin:.8em 0 .3em}nav a{margin-right:.8em}
@@ -646,8 +679,6 @@ details{margin:.3em 0}summary{cursor:pointer}
 )";
 }
 
-}  // namespace
-
 std::string render_html_report(const Json& report, const std::string& run_dir, const std::string& page_name) {
     const Json& metrics = member(report, "metrics");
     const std::string name = text(member(report, "scenario"), "name");
@@ -659,7 +690,7 @@ std::string render_html_report(const Json& report, const std::string& run_dir, c
     body += slam_section(metrics, run_dir);
     body += ddr2_section(metrics);
     body += cpu_section(metrics);
-    body += files_section(run_dir, page_name);
+    body += files_section(run_dir, page_name, metrics);
     body += config_section(report);
     body += all_metrics_section(metrics);
     body += host_section(report);
@@ -685,8 +716,8 @@ std::string render_html_report(const Json& report, const std::string& run_dir, c
     page +=
         "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; style-src 'unsafe-inline'; "
         "img-src data:\">\n";
-    page +=
-        "<title>robot-vp report: " + html_escape(name) + "</title>\n<style>\n" + style_sheet() + "</style>\n</head>\n";
+    page += "<title>robot-vp report: " + html_escape(name) + "</title>\n<style>\n" + report_style_sheet() +
+            "</style>\n</head>\n";
     page += "<body>\n<header>\n<h1>robot-vp run report: " + html_escape(name) + "</h1>\n";
     if (!verdict.empty()) {
         const std::string css = verdict == "pass" ? "pass" : verdict == "fail" ? "fail" : "error";

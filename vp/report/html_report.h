@@ -21,6 +21,9 @@ void write_html_report(const std::string& path, const nlohmann::ordered_json& re
 std::string render_html_report(const nlohmann::ordered_json& report, const std::string& run_dir,
                                const std::string& page_name = "report.html");
 
+// The reports' shared CSS (without the <style> element): run and replay pages look alike.
+const char* report_style_sheet();
+
 // Text for HTML element content and attribute values: & < > " ' replaced by entities.
 std::string html_escape(std::string_view text);
 

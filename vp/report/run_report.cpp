@@ -6,6 +6,7 @@
 
 #include <fmt/core.h>
 
+#include "core/number_format.h"
 #include "core/output_file.h"
 #include "vp/report/html_report.h"
 
@@ -48,6 +49,10 @@ const char* verdict_name(Verdict v) {
 }
 
 }  // namespace
+
+std::string expectation_value_text(const nlohmann::ordered_json& value) {
+    return value.is_number_float() ? format_number(value.get<double>()) : value.dump();
+}
 
 Verdict verdict_of(const RunRecord& run) {
     if (run.stop == StopKind::Interrupted) return Verdict::Interrupted;
@@ -118,18 +123,19 @@ std::string run_summary(const Scenario& scenario, const RunRecord& run, const st
         const bool pass = e["verdict"] == "pass";
         if (quiet && pass) continue;
         out += printf_text("  %s  %s (value: %s)\n", pass ? "PASS" : "FAIL",
-                           e["expectation"].get<std::string>().c_str(), e["value"].dump().c_str());
+                           e["expectation"].get<std::string>().c_str(), expectation_value_text(e["value"]).c_str());
     }
     const std::string ending = run.stop == StopKind::FirmwareExit
                                    ? fmt::format("firmware exit {}", run.firmware_exit_code)
                                    : fmt::format("{}: {}", stop_kind_name(run.stop), run.message);
     const std::size_t total = run.expectations.size();
+    const std::string held =
+        total ? fmt::format("{}/{} expectations hold", total - static_cast<std::size_t>(run.failed_expectations), total)
+              : std::string("no expectations");
     const std::string warnings = run.warnings.empty() ? "" : fmt::format("; {} warnings", run.warnings.size());
-    out += printf_text(
-        "robot-vp: %s: %s after %.6f s simulated (%.2f s wall, %.1f MIPS); %zu/%zu expectations hold%s; "
-        "report %s\n",
-        scenario.name.c_str(), ending.c_str(), run.simulated_s, run.wall_s, mips(run),
-        total - static_cast<std::size_t>(run.failed_expectations), total, warnings.c_str(), report_path.c_str());
+    out += fmt::format("robot-vp: {}: {} after {} simulated ({} wall, {} MIPS); {}{}; report {}\n", scenario.name,
+                       ending, format_seconds(run.simulated_s), format_seconds(run.wall_s), format_si(mips(run)),
+                       held, warnings, report_path);
     return out;
 }
 

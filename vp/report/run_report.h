@@ -69,4 +69,8 @@ void write_run_report(const std::filesystem::path& dir, const nlohmann::ordered_
 // failing expectations; always the summary line naming `report_path`.
 std::string run_summary(const Scenario& scenario, const RunRecord& run, const std::string& report_path, bool quiet);
 
+// An expectation's value for the terminal: integers, strings and objects exact (they are compared
+// exactly), other numbers in engineering notation (core/number_format.h).
+std::string expectation_value_text(const nlohmann::ordered_json& value);
+
 }  // namespace rvp::report
