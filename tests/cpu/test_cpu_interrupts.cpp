@@ -24,7 +24,7 @@ Program recording_handler(std::uint32_t base) {
 }  // namespace
 
 TEST(CpuInterrupts, WfiWaitsForTheTimerInterrupt) {
-    Bench bench({{"clock", "100MHz"}});
+    Bench bench(std::map<std::string, std::string>{{"clock", "100MHz"}});
     bench.load(recording_handler(0x4000));
     bench.irq->changes = {{sc_time(50, SC_US), 7, true}};
     Program p;
