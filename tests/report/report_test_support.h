@@ -2,8 +2,10 @@
 // headless Chromium.
 #pragma once
 
+#include <algorithm>
 #include <cctype>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -62,19 +64,42 @@ inline std::vector<std::string> texts(const std::string& chart, const std::strin
 }
 
 // What a page shows as text: the markup without tags, style sheets and scripts (attributes such as
-// data: URIs are not text a reader sees).
+// data: URIs are not text a reader sees). A scan, not a regex: the pages hold megabytes in one tag.
 inline std::string rendered_text(const std::string& page) {
-    static const std::regex hidden("<(style|script)[^>]*>[\\s\\S]*?</\\1>");
-    static const std::regex tag("<[^>]*>");
-    return std::regex_replace(std::regex_replace(page, hidden, " "), tag, " ");
+    std::string out;
+    std::size_t at = 0;
+    while (at < page.size()) {
+        const std::size_t open = page.find('<', at);
+        out.append(page, at, (open == std::string::npos ? page.size() : open) - at);
+        if (open == std::string::npos) break;
+        for (const char* hidden : {"style", "script"})
+            if (page.compare(open + 1, std::strlen(hidden), hidden) == 0) {
+                const std::size_t close = page.find(std::string("</") + hidden, open);
+                at = close == std::string::npos ? page.size() : close;
+            }
+        const std::size_t close = page.find('>', std::max(at, open));
+        at = close == std::string::npos ? page.size() : close + 1;
+        out += ' ';
+    }
+    return out;
 }
 
-// Numbers in exponent notation (9.92299e+06, 5.12986e-09, 1e-3) in `text`: the reports show none.
+// Numbers in exponent notation (9.92299e+06, 5.12986e-09, 1e-3) among the words of `text`: the
+// reports show none. Hexadecimal words (0x8054e000) and names are not numbers.
 inline std::vector<std::string> exponent_numbers(const std::string& text) {
+    static const std::regex exponent("[-+]?([0-9]+\\.?[0-9]*|\\.[0-9]+)[eE][-+]?[0-9]+");
     std::vector<std::string> out;
-    static const std::regex exponent("[0-9.]+[eE][-+]?[0-9]+");
-    for (std::sregex_iterator it(text.begin(), text.end(), exponent), end; it != end; ++it)
-        if (std::isdigit(static_cast<unsigned char>(it->str()[0]))) out.push_back(it->str());
+    std::string word;
+    for (std::size_t i = 0; i <= text.size(); ++i) {
+        const char c = i < text.size() ? text[i] : ' ';
+        if (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '+' || c == '-') {
+            word += c;
+            continue;
+        }
+        while (!word.empty() && word.back() == '.') word.pop_back();  // a sentence's full stop
+        if (!word.empty() && word.size() < 40 && std::regex_match(word, exponent)) out.push_back(word);
+        word.clear();
+    }
     return out;
 }
 

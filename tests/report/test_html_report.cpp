@@ -217,6 +217,21 @@ TEST(HtmlReport, NumbersReadInEngineeringNotation) {
               std::string::npos);
 }
 
+// Configuration values are the strings the keys print; one with an exponent shows in plain decimals,
+// digit for digit, and other text stays as it is.
+TEST(HtmlReport, ConfigurationValuesWithExponentsReadAsDecimals) {
+    ordered_json r = two_frame_report();
+    r["config"]["ekf"] = {{"k3", "5e-07"}, {"big", "1e+06"}, {"upper", "2.5E-3"},  {"negative", "-1.25e2"},
+                          {"word", "5e"},  {"name", "edge"}, {"hex", "0x8054e000"}};
+    const std::string page = rvp::render_html_report(r, "");
+    for (const char* row :
+         {"<th>k3</th><td>0.0000005</td>", "<th>big</th><td>1000000</td>", "<th>upper</th><td>0.0025</td>",
+          "<th>negative</th><td>-125</td>", "<th>word</th><td>5e</td>", "<th>name</th><td>edge</td>",
+          "<th>hex</th><td>0x8054e000</td>"})
+        EXPECT_NE(page.find(row), std::string::npos) << row;
+    EXPECT_EQ(exponent_numbers(rendered_text(page)), std::vector<std::string>{});
+}
+
 TEST(HtmlReport, FrameLabelsNameTheCaptureTheFirmwareCounts) {
     ordered_json r = two_frame_report();
     r["metrics"]["corner_latency"]["frames"][0]["capture"] = 0;

@@ -111,9 +111,42 @@ std::string format_figure(double v, std::string_view key) {
     return format_number(v);
 }
 
-// A JSON value as a reader wants it: strings bare, numbers as format_figure makes them for `key`.
+// A number written with an exponent ("5e-07", a configuration key's value) as the same number in
+// plain decimals ("0.0000005"): the digits are moved, not recomputed, so the value stays exact.
+// Other text is returned as it is.
+std::string plain_decimal(const std::string& text) {
+    std::size_t i = 0;
+    std::string sign, digits;
+    if (i < text.size() && (text[i] == '-' || text[i] == '+')) sign = text[i] == '-' ? "-" : "", ++i;
+    long point = -1;  // digits before the decimal point
+    for (; i < text.size() && (std::isdigit(static_cast<unsigned char>(text[i])) || text[i] == '.'); ++i) {
+        if (text[i] == '.') {
+            if (point >= 0) return text;
+            point = static_cast<long>(digits.size());
+        } else {
+            digits += text[i];
+        }
+    }
+    if (digits.empty() || i >= text.size() || (text[i] != 'e' && text[i] != 'E')) return text;
+    const std::string exponent = text.substr(i + 1);
+    const std::size_t first_digit = !exponent.empty() && (exponent[0] == '+' || exponent[0] == '-') ? 1 : 0;
+    if (exponent.size() == first_digit || exponent.size() - first_digit > 3 ||
+        exponent.find_first_not_of("0123456789", first_digit) != std::string::npos)
+        return text;
+    if (point < 0) point = static_cast<long>(digits.size());
+    point += std::stol(exponent);
+    if (point <= 0) digits.insert(0, static_cast<std::size_t>(-point) + 1, '0'), point = 1;
+    if (point > static_cast<long>(digits.size())) digits.append(static_cast<std::size_t>(point) - digits.size(), '0');
+    std::string whole = digits.substr(0, static_cast<std::size_t>(point)), fraction = digits.substr(point);
+    whole.erase(0, std::min(whole.find_first_not_of('0'), whole.size() - 1));
+    while (!fraction.empty() && fraction.back() == '0') fraction.pop_back();
+    return sign + whole + (fraction.empty() ? "" : "." + fraction);
+}
+
+// A JSON value as a reader wants it: strings bare (exponents written out), numbers as
+// format_figure makes them for `key`.
 std::string format_value(const Json& v, std::string_view key = {}) {
-    if (v.is_string()) return v.get<std::string>();
+    if (v.is_string()) return plain_decimal(v.get<std::string>());
     if (v.is_number()) return format_figure(v.get<double>(), key);
     if (v.is_boolean() || v.is_null()) return v.dump();
     if (v.is_array()) {
