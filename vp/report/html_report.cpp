@@ -497,7 +497,7 @@ std::string slam_section(const Json& metrics, const std::string& run_dir) {
         if (value.is_object() && value.contains("mean") && value.contains("count")) {
             statistics += "<tr><th>" + html_escape(key) + "</th>";
             for (const char* s : {"min", "mean", "median", "max", "count"})
-                statistics += num_cell(format_value(member(value, s), ends_with(key, "_s") ? "x_s" : ""));
+                statistics += num_cell(format_value(member(value, s), std::string(s) == "count" ? "" : key));
             statistics += "</tr>\n";
         } else if (!value.is_structured() && key != "plot") {
             scalars.emplace_back(key, format_value(value, key));
