@@ -102,15 +102,15 @@ TEST(RunReport, TheSummaryShowsTheTableTheExpectationsAndOneLine) {
               "  a table\n"
               "  PASS  cpu.instructions above 1 (value: 4000000)\n"
               "  FAIL  cpu.instructions below 2 (value: 4000000)\n"
-              "robot-vp: made_up: firmware exit 0 after 500 ms simulated (2.00 s wall, 2.00 MIPS); "
+              "robot-vp: made_up: firmware exit 0 after 500 ms simulated (2.00 s wall, 2 MIPS); "
               "1/2 expectations hold; report out/made_up/report.json\n");
     EXPECT_EQ(rvp::report::run_summary(scenario(), record(rvp::StopKind::TimeLimit, 0), "r.json", true),
               "robot-vp: made_up: time_limit: time limit of 2s reached after 500 ms simulated (2.00 s wall, "
-              "2.00 MIPS); 1/1 expectations hold; report r.json\n");
+              "2 MIPS); 1/1 expectations hold; report r.json\n");
     // --quiet: the failing expectations and the line, no table, no passing expectations.
     EXPECT_EQ(rvp::report::run_summary(scenario(), run, "r.json", true),
               "  FAIL  cpu.instructions below 2 (value: 4000000)\n"
-              "robot-vp: made_up: firmware exit 0 after 500 ms simulated (2.00 s wall, 2.00 MIPS); "
+              "robot-vp: made_up: firmware exit 0 after 500 ms simulated (2.00 s wall, 2 MIPS); "
               "1/2 expectations hold; report r.json\n");
 }
 
@@ -130,7 +130,7 @@ TEST(RunReport, WarningsAreListedInTheReportAndSummaryAndCountedInTheLastLine) {
     EXPECT_NE(summary.find("1/1 expectations hold; 12 warnings; report r.json\n"), std::string::npos) << summary;
     // --quiet keeps one line, and the count in it.
     EXPECT_EQ(rvp::report::run_summary(scenario(), run, "r.json", true),
-              "robot-vp: made_up: firmware exit 0 after 500 ms simulated (2.00 s wall, 2.00 MIPS); "
+              "robot-vp: made_up: firmware exit 0 after 500 ms simulated (2.00 s wall, 2 MIPS); "
               "1/1 expectations hold; 12 warnings; report r.json\n");
 }
 

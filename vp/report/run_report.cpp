@@ -134,8 +134,8 @@ std::string run_summary(const Scenario& scenario, const RunRecord& run, const st
               : std::string("no expectations");
     const std::string warnings = run.warnings.empty() ? "" : fmt::format("; {} warnings", run.warnings.size());
     out += fmt::format("robot-vp: {}: {} after {} simulated ({} wall, {} MIPS); {}{}; report {}\n", scenario.name,
-                       ending, format_seconds(run.simulated_s), format_seconds(run.wall_s), format_si(mips(run)), held,
-                       warnings, report_path);
+                       ending, format_seconds(run.simulated_s), format_seconds(run.wall_s), format_number(mips(run)),
+                       held, warnings, report_path);
     return out;
 }
 
