@@ -63,17 +63,37 @@ TEST(RunReport, TheVerdictIsErrorUnlessTheFirmwareExitedThenFailOnAnExpectation)
     EXPECT_EQ(rvp::report::verdict_of(record(rvp::StopKind::Interrupted, 0)), Verdict::Interrupted);
 }
 
-TEST(RunReport, ATrapTheScenarioExpectsEndsTheRunLikeAnExit) {
+TEST(RunReport, AnEndTheScenarioExpectsEndsTheRunLikeAnExit) {
     using rvp::report::Verdict;
     rvp::report::RunRecord trapped = record(rvp::StopKind::Trap, 0);
-    trapped.trap_expected = true;
+    trapped.end_expected = true;
     EXPECT_EQ(rvp::report::verdict_of(trapped), Verdict::Pass);
     trapped.failed_expectations = 1;  // e.g. the trap's mcause is not the expected one
     EXPECT_EQ(rvp::report::verdict_of(trapped), Verdict::Fail);
-    // Expecting a trap does not excuse other endings.
-    rvp::report::RunRecord timed_out = record(rvp::StopKind::TimeLimit, 0);
-    timed_out.trap_expected = true;
-    EXPECT_EQ(rvp::report::verdict_of(timed_out), Verdict::Error);
+    rvp::report::RunRecord interrupted = record(rvp::StopKind::Interrupted, 0);
+    interrupted.end_expected = true;  // never a normal end, whatever the scenario says
+    EXPECT_EQ(rvp::report::verdict_of(interrupted), Verdict::Interrupted);
+}
+
+TEST(RunReport, EachExpectationExcusesOnlyTheEndItNames) {
+    using rvp::StopKind;
+    rvp::Scenario trap_scenario, bus_error_scenario;
+    rvp::Expectation trap;
+    trap.op = rvp::Expectation::Op::Trap;
+    trap.metric = "run.trap";
+    trap_scenario.expect = {trap};
+    rvp::Expectation stop;
+    stop.metric = "run.stop";
+    stop.text = "bus_error";
+    bus_error_scenario.expect = {stop};
+    EXPECT_TRUE(rvp::expects_end(trap_scenario, StopKind::Trap));
+    EXPECT_FALSE(rvp::expects_end(trap_scenario, StopKind::TimeLimit));
+    EXPECT_FALSE(rvp::expects_end(trap_scenario, StopKind::BusError));
+    EXPECT_TRUE(rvp::expects_end(bus_error_scenario, StopKind::BusError));
+    EXPECT_FALSE(rvp::expects_end(bus_error_scenario, StopKind::Trap));
+    EXPECT_FALSE(rvp::expects_end(bus_error_scenario, StopKind::TimeLimit));
+    EXPECT_FALSE(rvp::expects_end(bus_error_scenario, StopKind::Error));
+    EXPECT_TRUE(rvp::expects_end(rvp::Scenario{}, StopKind::FirmwareExit));
 }
 
 TEST(RunReport, SectionsInTheirOrderWithTheHostFiguresLast) {

@@ -12,7 +12,8 @@ rvp_cli_test(scenario.irq_demo 0 "irq_demo done.*5/5 expectations hold"
 rvp_cli_test(scenario.fault_trap_report 0
              "PASS  trap mcause 5 mtval 0x30000000.*in main\\+0x16 at [^ ]*firmware/fault/main.c:18.*unhandled trap: load access fault \\(mcause 5.*pc 0x[0-9a-f]+  instruction 0x[0-9a-f]+.*mtval 0x30000000.*x2  sp   0x0000fff0"
              run ${RVP_SCENARIOS}/fault.yaml --out ${OUT}/fault)
-rvp_cli_test(scenario.dma_fault_bus_error 3
+# dma_fault expects its bus error (run.stop equals bus_error): the run passes, the error is named.
+rvp_cli_test(scenario.dma_fault_bus_error 0
              "bus_error: soc.harris: DMA bus error: FRAME_ADDR = 0x[0-9a-f]+ with 128 bytes lies outside DDR2 \\[0x80000000, 0x90000000\\)"
              run ${RVP_SCENARIOS}/dma_fault.yaml --out ${OUT}/dma_fault)
 rvp_cli_test(scenario.expectation_fails 1 "FAIL  uart.tx_text contains"

@@ -56,8 +56,7 @@ std::string expectation_value_text(const nlohmann::ordered_json& value) {
 
 Verdict verdict_of(const RunRecord& run) {
     if (run.stop == StopKind::Interrupted) return Verdict::Interrupted;
-    const bool expected_end = run.stop == StopKind::FirmwareExit || (run.stop == StopKind::Trap && run.trap_expected);
-    if (!expected_end) return Verdict::Error;
+    if (run.stop != StopKind::FirmwareExit && !run.end_expected) return Verdict::Error;
     return run.failed_expectations ? Verdict::Fail : Verdict::Pass;
 }
 

@@ -43,7 +43,7 @@ struct RunRecord {
     nlohmann::ordered_json metrics;       // every model's and firmware link's, and `run`
     nlohmann::ordered_json expectations;  // as evaluate_all lists them
     int failed_expectations = 0;
-    bool trap_expected = false;         // the scenario expects the run to end with a trap
+    bool end_expected = false;          // the scenario expects the run to end as it did (expects_end)
     std::string console_table;          // shown before the expectations (empty: none)
     std::vector<std::string> warnings;  // what the results suggest checking (a model's own limits)
     std::optional<TraceFile> trace;

@@ -243,7 +243,7 @@ report::RunRecord Session::finish() {
     std::vector<Expectation> expect = scenario_.expect;
     if (r.stop == StopKind::FirmwareExit && !names_exit_code(scenario_))
         expect.push_back(implicit_exit_code_expectation());
-    r.trap_expected = expects_trap(scenario_);
+    r.end_expected = expects_end(scenario_, r.stop);
     r.expectations = evaluate_all(expect, r.metrics, r.failed_expectations);
     r.warnings = soc_->harris.low_corner_warnings();
     if (options_.wave) {

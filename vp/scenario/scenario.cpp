@@ -281,6 +281,20 @@ bool expects_trap(const Scenario& scenario) {
                        [](const Expectation& e) { return e.op == Expectation::Op::Trap; });
 }
 
+bool expects_end(const Scenario& scenario, StopKind stop) {
+    switch (stop) {
+    case StopKind::FirmwareExit: return true;
+    case StopKind::Trap: return expects_trap(scenario);
+    case StopKind::BusError:
+    case StopKind::TimeLimit:
+        return std::any_of(scenario.expect.begin(), scenario.expect.end(), [stop](const Expectation& e) {
+            return e.metric == "run.stop" && e.op == Expectation::Op::Equals && !e.numeric &&
+                   e.text == stop_kind_name(stop);
+        });
+    default: return false;
+    }
+}
+
 bool names_exit_code(const Scenario& scenario) {
     return std::any_of(scenario.expect.begin(), scenario.expect.end(),
                        [](const Expectation& e) { return e.metric == "run.exit_code"; });

@@ -13,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/config.h"
+#include "core/run_control.h"
 #include "vp/world/scene.h"
 
 namespace rvp {
@@ -57,6 +58,10 @@ std::uint64_t parse_seed(const std::string& text, const config::Origin& origin);
 
 // Whether the scenario expects its run to end with a trap (an expectation `trap:`).
 bool expects_trap(const Scenario& scenario);
+// Whether the scenario expects its run to end the way `stop` says: a trap by `- trap:`, a bus error
+// or the time limit by `run.stop equals bus_error` (or time_limit). A firmware exit is always a
+// normal end; other errors and interruptions never are.
+bool expects_end(const Scenario& scenario, StopKind stop);
 // Whether an expectation names the firmware's exit code (run.exit_code); without one, a firmware
 // exit other than 0 fails the run (implicit_exit_code_expectation).
 bool names_exit_code(const Scenario& scenario);
