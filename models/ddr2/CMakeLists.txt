@@ -1,6 +1,6 @@
 # DDR2 controller + MT4HTF3264HY-53E timing model. The controller (ddr2_timing, ddr2_controller) is
 # plain C++; ddr2.cpp wraps it as the TLM target.
-add_library(rvp_ddr2 STATIC ddr2_timing.cpp ddr2_controller.cpp mig_controller.cpp ddr2.cpp)
+add_library(rvp_ddr2 STATIC ddr2_timing.cpp ddr2_controller.cpp mig_controller.cpp ddr2_initiator_stats.cpp ddr2.cpp)
 target_include_directories(rvp_ddr2 PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(rvp_ddr2 PUBLIC rvp_model_common rvp_core PkgConfig::SystemC nlohmann_json::nlohmann_json
                       PRIVATE fmt::fmt)

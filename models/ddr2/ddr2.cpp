@@ -53,6 +53,14 @@ config::ModelSpec Ddr2::config_spec() {
                          "64",
                          {},
                          "Timed model: requests a port holds; writes are posted while there is room"});
+    spec.keys.push_back({"trace_bandwidth_window",
+                         Kind::Time,
+                         "100us",
+                         "1us",
+                         "1s",
+                         {},
+                         "--trace: the window of the per-initiator bandwidth counters (bytes whose last data beat "
+                         "falls in each window, core/trace.md)"});
     return spec;
 }
 
@@ -72,7 +80,9 @@ Ddr2::Ddr2(sc_core::sc_module_name name, const config::Section& cfg)
       capacity_(controller_.geometry().capacity()),
       round_robin_(cfg.choice(kArbitrations, "arbitration") == Arbitration::RoundRobin),
       queue_depth_(static_cast<std::size_t>(cfg.integer("queue_depth"))),
-      ports_(static_cast<std::size_t>(cfg.integer("ports"))) {
+      ports_(static_cast<std::size_t>(cfg.integer("ports"))),
+      trace_bandwidth_window_(
+          sc_core::sc_time::from_value(static_cast<sc_dt::uint64>(cfg.time_ps("trace_bandwidth_window")))) {
     storage_.reset(static_cast<std::uint8_t*>(std::calloc(capacity_, 1)));
     if (!storage_) throw std::bad_alloc();
     socket.register_b_transport(this, &Ddr2::b_transport);
@@ -106,6 +116,16 @@ void Ddr2::b_transport(int id, tlm::tlm_generic_payload& trans, sc_core::sc_time
         copy_memory_data(trans, storage_.get() + address);
         (trans.is_read() ? reads_ : writes_)++;
         bytes_ += length;
+        {
+            Request request;
+            request.is_write = trans.is_write();
+            request.length = length;
+            request.initiator = id;
+            request.reached = sc_core::sc_time_stamp() + delay;
+            Ddr2AccessInfo info;
+            info.transfer = info.latency = latency_;
+            count_initiator(request, info, request.reached + latency_);
+        }
         delay += latency_;
         if (auto* info = trans.get_extension<Ddr2AccessInfo>()) {
             *info = Ddr2AccessInfo{};
@@ -228,6 +248,9 @@ void Ddr2::scheduler() {
         const sc_core::sc_time now = sc_core::sc_time_stamp();
         const sc_core::sc_time done = cycle_time(r.completion);
         if (trace_transactions_) trace_access(request, r, done);
+        Ddr2AccessInfo served;
+        fill_info(served, request, r, done);
+        count_initiator(request, served, done);
         if (trace_commands_) trace_commands();
         if (request.waiter) {
             request.waiter->result = r;
@@ -252,11 +275,19 @@ void Ddr2::scheduler() {
     }
 }
 
+void Ddr2::count_initiator(const Request& request, const Ddr2AccessInfo& info, const sc_core::sc_time& done) {
+    initiator_stats_.record(request.initiator, request.is_write, request.length, request.reached, info);
+    if (trace_bandwidth_.on()) trace_bandwidth_.add(request.initiator, request.is_write, request.length, done);
+}
+
 void Ddr2::set_tracer(trace::Tracer* tracer, std::vector<std::string> initiators) {
     tracer_ = tracer;
     trace_transactions_ = tracer_ && tracer_->at(trace::Level::Transaction);
     trace_commands_ = timed_ && tracer_ && tracer_->at(trace::Level::Command);
-    trace_initiator_names_ = std::move(initiators);
+    if (!initiators.empty()) initiator_names_ = std::move(initiators);
+    if (tracer_ && !trace_bandwidth_.on())
+        trace_bandwidth_.start(*tracer_, tracer_->track(basename(), "bandwidth"), initiator_names_,
+                               trace_bandwidth_window_);
     controller_.set_command_log(trace_commands_ ? &trace_command_log_ : nullptr);
     if (!trace_commands_) return;
     trace_bank_tracks_.clear();
@@ -269,8 +300,7 @@ trace::Lanes& Ddr2::trace_lanes(int initiator) {
     const auto i = static_cast<std::size_t>(initiator);
     while (trace_lanes_.size() <= i) {
         const std::size_t b = trace_lanes_.size();
-        const std::string who =
-            b < trace_initiator_names_.size() ? trace_initiator_names_[b] : "binding " + std::to_string(b);
+        const std::string who = b < initiator_names_.size() ? initiator_names_[b] : "binding " + std::to_string(b);
         trace_lanes_.emplace_back(*tracer_, basename(), who);
     }
     return trace_lanes_[i];
@@ -362,7 +392,11 @@ nlohmann::ordered_json Ddr2::metrics() const {
     m["bytes"] = bytes_;
     m["dmi_grants"] = dmi_grants_;
     m["errors"] = errors_;
-    if (!timed_) return m;
+    if (!timed_) {
+        m["initiators"] = initiator_stats_.metrics(initiator_names_, sc_core::sc_time_stamp());
+        m["latency_percentile_resolution"] = LogHistogram::kResolution;
+        return m;
+    }
     const ddr2::ControllerStats& s = controller_.stats();
     const ddr2::Timing& t = controller_.timing();
     if (controller_.kind() == ddr2::ControllerKind::Mig) m["controller"] = "mig";  // ideal reports stay as they were
@@ -392,6 +426,8 @@ nlohmann::ordered_json Ddr2::metrics() const {
                          {"port_full_wait_ns", p.port_wait_sum_ns}});
     }
     m["ports"] = ports;
+    m["initiators"] = initiator_stats_.metrics(initiator_names_, sc_core::sc_time_stamp());
+    m["latency_percentile_resolution"] = LogHistogram::kResolution;
     return m;
 }
 

@@ -28,6 +28,7 @@
 #include "models/common/write_completion.h"
 #include "models/ddr2/ddr2_access_info.h"
 #include "models/ddr2/ddr2_controller.h"
+#include "models/ddr2/ddr2_initiator_stats.h"
 #include "models/ddr2/mig_controller.h"
 #include "core/config.h"
 #include "core/tracer.h"
@@ -56,9 +57,13 @@ public:
     // Logs the controller's commands (tests, trace tools); nullptr switches the log off.
     void set_command_log(std::vector<ddr2::Command>* log) { controller_.set_command_log(log); }
     nlohmann::ordered_json metrics() const;
-    // Timeline trace: transactions with their latency reason per initiator (transaction level), the
-    // controller's commands per bank (command level); nullptr = off. `initiators` names socket
-    // bindings in binding order (unnamed ones are "binding i"). Before sc_start.
+    // Names the socket bindings in binding order, for the per-initiator metrics and the trace
+    // (unnamed ones are "binding_N"). Before sc_start.
+    void name_initiators(std::vector<std::string> names) { initiator_names_ = std::move(names); }
+    // Timeline trace: bytes per initiator over ddr2.trace_bandwidth_window as counters (frame level),
+    // transactions with their latency reason per initiator (transaction level), the controller's
+    // commands per bank (command level); nullptr = off. `initiators`, when given, names the bindings
+    // as name_initiators() does. Before sc_start.
     void set_tracer(trace::Tracer* tracer, std::vector<std::string> initiators = {});
 
 private:
@@ -110,12 +115,18 @@ private:
     std::uint64_t reads_ = 0, writes_ = 0, bytes_ = 0, dmi_grants_ = 0, errors_ = 0;
     std::int64_t first_arrival_ = -1, last_completion_ = 0;
 
+    std::vector<std::string> initiator_names_;
+    ddr2::InitiatorStats initiator_stats_;
+    // A served request into the per-initiator figures and the bandwidth counters.
+    void count_initiator(const Request& request, const Ddr2AccessInfo& info, const sc_core::sc_time& done);
+
     trace::Lanes& trace_lanes(int initiator);
     void trace_access(const Request& request, const ddr2::AccessResult& r, const sc_core::sc_time& done);
     void trace_commands();
     trace::Tracer* tracer_ = nullptr;
     bool trace_transactions_ = false, trace_commands_ = false;
-    std::vector<std::string> trace_initiator_names_;
+    sc_core::sc_time trace_bandwidth_window_;
+    ddr2::BandwidthTrace trace_bandwidth_;
     std::vector<trace::Lanes> trace_lanes_;  // per binding, made on first use
     std::vector<ddr2::Command> trace_command_log_;
     std::vector<trace::Track> trace_bank_tracks_;  // one per bank, the last: all banks

@@ -8,6 +8,7 @@
 
 #include "core/input_error.h"
 #include "core/log.h"
+#include "models/common/core_activity.h"
 #include "models/common/tlm_memory.h"
 
 namespace rvp {
@@ -382,6 +383,14 @@ nlohmann::ordered_json EkfEngine::metrics() const {
         {"busy_s", busy.to_seconds()},
         {"cycles_by_size", by_size},
         {"forwarded_reads", port_->forwarded_reads}};
+    // The engine stalls only for its store (the DDR2 lines or the block RAM port).
+    CoreActivity activity;
+    sc_core::sc_time stalled;
+    for (const EkfOperation& o : operations_)
+        stalled += std::min(period_ * static_cast<double>(o.stall_cycles), o.done - o.start);
+    activity.busy = busy - stalled;
+    activity.stalls = {{"store", stalled}};
+    out["activity"] = activity.to_json(sc_core::sc_time_stamp());
     if (sigma_in_bram_) {
         out["ramb36_needed"] = (store_bytes(capacity) * 8 + kRamb36Bits - 1) / kRamb36Bits;
     } else {

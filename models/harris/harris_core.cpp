@@ -10,6 +10,7 @@
 
 #include "core/input_error.h"
 #include "core/log.h"
+#include "models/common/core_activity.h"
 #include "models/ddr2/ddr2_access_info.h"
 
 namespace rvp {
@@ -638,7 +639,14 @@ nlohmann::ordered_json HarrisCore::metrics() const {
     nlohmann::ordered_json runs = nlohmann::ordered_json::array();
     for (const HarrisRun& r : runs_) runs.push_back(r.to_json());
     std::uint64_t cycles = 0, pixels = 0, below_min_corners = 0;
+    // Finished runs only: their stages are the pipeline working, their DDR2 waits the stalls.
+    CoreActivity activity;
+    activity.stalls.resize(kDdr2WaitReasons);
+    for (std::size_t i = 0; i < kDdr2WaitReasons; ++i)
+        activity.stalls[i].first = ddr2_wait_reason_name(static_cast<Ddr2WaitReason>(i));
     for (const HarrisRun& r : runs_) {
+        activity.busy += r.stage1 + r.intermediate_store + r.stage2 + r.nms + r.result_write;
+        for (std::size_t i = 0; i < kDdr2WaitReasons; ++i) activity.stalls[i].second += r.ddr2_wait[i];
         cycles += r.cycles;
         pixels += r.pixels;
         below_min_corners += r.corners < static_cast<std::uint64_t>(min_corners_) ? 1 : 0;
@@ -656,7 +664,8 @@ nlohmann::ordered_json HarrisCore::metrics() const {
             {"bursts_written", bursts_written_},
             {"run_records", runs},
             {"dma", dma_metrics(dma_settings_, &dma)},
-            {"max_reads_in_flight", max_reads_in_flight_}};
+            {"max_reads_in_flight", max_reads_in_flight_},
+            {"activity", activity.to_json(sc_core::sc_time_stamp())}};
 }
 
 }  // namespace rvp

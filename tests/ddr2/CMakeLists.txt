@@ -3,6 +3,7 @@ rvp_add_gtest(test_ddr2_timing SOURCES test_ddr2_timing.cpp LIBS rvp_ddr2)
 rvp_add_gtest(test_ddr2_controller SOURCES test_ddr2_controller.cpp LIBS rvp_ddr2)
 rvp_add_gtest(test_mig_controller SOURCES test_mig_controller.cpp LIBS rvp_ddr2)
 rvp_add_gtest(test_ddr2 SOURCES test_ddr2.cpp LIBS rvp_ddr2)
+rvp_add_gtest(test_ddr2_initiators SOURCES test_ddr2_initiators.cpp LIBS rvp_ddr2)
 
 # robot-vp ddr2 trace: exit codes and messages (the scenario tests' runner checks code and output).
 set(DDR2_BAD ${CMAKE_CURRENT_SOURCE_DIR}/bad)

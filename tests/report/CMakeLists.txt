@@ -27,6 +27,12 @@ target_link_libraries(test_html_report_runs PRIVATE GTest::gtest_main rvp_html_r
 target_compile_definitions(test_html_report_runs PRIVATE RVP_REPORT_RUNS="${RVP_REPORT_RUNS}")
 gtest_discover_tests(test_html_report_runs DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 300 LABELS report FIXTURES_REQUIRED report_runs RESOURCE_LOCK report_runs)
+# The per-initiator DDR2 figures and core activity of the same runs (vp/report/memory_figures.h).
+add_executable(test_html_report_memory test_html_report_memory.cpp)
+target_link_libraries(test_html_report_memory PRIVATE GTest::gtest_main rvp_html_report rvp_report_test_support)
+target_compile_definitions(test_html_report_memory PRIVATE RVP_REPORT_RUNS="${RVP_REPORT_RUNS}")
+gtest_discover_tests(test_html_report_memory DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 300 LABELS report FIXTURES_REQUIRED report_runs)
 
 # The waveform build of the Harris core: a window of clocks in an FST, read back (test_harris_wave.cpp).
 # Verilator's FST tracing code loads and stores words at unaligned addresses by design, which the

@@ -33,6 +33,12 @@ target_link_libraries(test_trace_run PRIVATE GTest::gtest_main nlohmann_json::nl
 target_compile_definitions(test_trace_run PRIVATE TRACE_OUT="${TRACE_OUT}")
 gtest_discover_tests(test_trace_run DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 300 LABELS integration FIXTURES_REQUIRED trace_runs)
+# The DDR2 bandwidth counters of the same runs against their reports.
+add_executable(test_trace_bandwidth test_trace_bandwidth.cpp)
+target_link_libraries(test_trace_bandwidth PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(test_trace_bandwidth PRIVATE TRACE_OUT="${TRACE_OUT}")
+gtest_discover_tests(test_trace_bandwidth DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 300 LABELS integration FIXTURES_REQUIRED trace_runs)
 
 # Bad options: exit 2 with what is allowed.
 rvp_cli_test(trace.bad_level 2 "--trace-level 'frames' is not a trace level; allowed: frame, transaction, command"

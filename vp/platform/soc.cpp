@@ -119,6 +119,7 @@ Soc::Soc(sc_core::sc_module_name name, const config::Settings& settings, RunCont
     sccb.attach(0, cam_left);
     sccb.attach(1, cam_right);
     bind_bus_devices();
+    ddr2.name_initiators(ddr2_initiators_);
 
     clint.timer_irq = [this](bool level) { cpu.set_irq(7, level); };
     clint.software_irq = [this](bool level) { cpu.set_irq(3, level); };
@@ -158,7 +159,7 @@ void Soc::bind_bus_devices() {
     unsigned index = 0;
     for (const BusDevice& d : devices_.all()) {
         connect(bus.targets, *d.target, "bus", d.name);
-        if (d.name == "ddr2") ddr2_initiators_.emplace_back("cpu (bus)");
+        if (d.name == "ddr2") ddr2_initiators_.emplace_back("cpu");
         bus.map(d.name, region(d.name.c_str()).base, d.size, index++);
         const unsigned source = region(d.name.c_str()).irq;
         if (source != 0) {

@@ -13,6 +13,7 @@
 #include <fmt/core.h>
 
 #include "core/output_file.h"
+#include "vp/report/memory_figures.h"
 
 namespace rvp {
 
@@ -658,6 +659,7 @@ std::string render_html_report(const Json& report, const std::string& run_dir, c
     body += corner_latency_section(metrics);
     body += slam_section(metrics, run_dir);
     body += ddr2_section(metrics);
+    body += report::memory_figures_html(metrics);
     body += cpu_section(metrics);
     body += files_section(run_dir, page_name);
     body += config_section(report);
@@ -671,6 +673,8 @@ std::string render_html_report(const Json& report, const std::string& run_dir, c
                                                           {"corner-latency", "corner latency"},
                                                           {"slam", "SLAM"},
                                                           {"ddr2", "DDR2"},
+                                                          {"memory", "DDR2 per initiator"},
+                                                          {"cores", "cores"},
                                                           {"cpu", "CPU"},
                                                           {"files", "files"},
                                                           {"config", "config"},

@@ -8,6 +8,7 @@
 
 #include "core/output_file.h"
 #include "vp/report/html_report.h"
+#include "vp/report/memory_figures.h"
 
 namespace rvp::report {
 
@@ -107,6 +108,7 @@ std::string run_summary(const Scenario& scenario, const RunRecord& run, const st
     std::string out;
     if (!quiet) {
         out += run.console_table;
+        out += memory_figures_text(run.metrics);
         constexpr std::size_t kShown = 10;  // report.json lists them all
         for (std::size_t i = 0; i < run.warnings.size() && i < kShown; ++i)
             out += "robot-vp: warning: " + run.warnings[i] + "\n";
