@@ -108,6 +108,11 @@ BandwidthTrace::Series& BandwidthTrace::series(int binding) {
 }
 
 void BandwidthTrace::emit(Series& s) {
+    // A counter holds its value until the next sample: a window like the one before needs none.
+    if (s.emitted && s.read == s.last_read && s.write == s.last_write) return;
+    s.emitted = true;
+    s.last_read = s.read;
+    s.last_write = s.write;
     tracer_
         ->counter(track_, s.name, sc_core::sc_time::from_value(window_.value() * static_cast<sc_dt::uint64>(s.window)))
         .arg("read", s.read)

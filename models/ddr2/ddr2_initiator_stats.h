@@ -52,9 +52,10 @@ private:
 
 // DDR2 bytes per initiator and command over fixed windows of simulated time, as counter samples in
 // the trace: one counter "<initiator> bytes per <window>" per binding with the arguments "read" and
-// "write", each value the bytes whose last data beat fell in the window starting at the sample's
-// time. A window without bytes after one with bytes gets a zero sample, so every series is a step
-// function whose integral (value x window / window) is the initiator's bytes exactly.
+// "write", each value the bytes per window of the windows from the sample's time to the next sample
+// (a window with the same bytes as the one before gets no sample of its own; windows without bytes
+// are zero; each series ends with a zero sample), so every series is a step function whose integral
+// (value x time to the next sample / window) is the initiator's bytes exactly.
 class BandwidthTrace {
 public:
     // Off until started. `names` as InitiatorStats takes them.
@@ -72,6 +73,8 @@ private:
         std::string name;
         std::int64_t window = -1;  // index of the open window; -1: none yet
         std::uint64_t read = 0, write = 0;
+        bool emitted = false;  // a sample was written, with these values:
+        std::uint64_t last_read = 0, last_write = 0;
     };
     void emit(Series& s);
     Series& series(int binding);

@@ -390,7 +390,7 @@ nlohmann::ordered_json EkfEngine::metrics() const {
         stalled += std::min(period_ * static_cast<double>(o.stall_cycles), o.done - o.start);
     activity.busy = busy - stalled;
     activity.stalls = {{"store", stalled}};
-    out["activity"] = activity.to_json(sc_core::sc_time_stamp());
+    out["activity"] = activity.to_json(run_.end_time());
     if (sigma_in_bram_) {
         out["ramb36_needed"] = (store_bytes(capacity) * 8 + kRamb36Bits - 1) / kRamb36Bits;
     } else {

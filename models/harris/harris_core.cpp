@@ -665,7 +665,7 @@ nlohmann::ordered_json HarrisCore::metrics() const {
             {"run_records", runs},
             {"dma", dma_metrics(dma_settings_, &dma)},
             {"max_reads_in_flight", max_reads_in_flight_},
-            {"activity", activity.to_json(sc_core::sc_time_stamp())}};
+            {"activity", activity.to_json(run_.end_time())}};
 }
 
 }  // namespace rvp

@@ -128,7 +128,6 @@ void expect_latencies(const nlohmann::ordered_json& figures, Latencies all, cons
 }
 
 struct CounterSum {
-    std::uint64_t read = 0, write = 0;
     std::int64_t integral_read = 0, integral_write = 0;  // value x (time to the next sample) / window
 };
 
@@ -147,8 +146,9 @@ std::map<std::string, CounterSum> counter_sums(const std::string& path, std::int
             EXPECT_EQ(at % window_ps, 0) << name << ": a sample off the window grid";
             const auto read = samples[i]["args"]["read"].get<std::uint64_t>();
             const auto write = samples[i]["args"]["write"].get<std::uint64_t>();
-            s.read += read;
-            s.write += write;
+            if (i > 0) {  // a repeated value would be a sample too many
+                EXPECT_TRUE(samples[i]["args"] != samples[i - 1]["args"]) << name << " " << samples[i].dump();
+            }
             if (i + 1 < samples.size()) {
                 const std::int64_t next = std::llround(samples[i + 1]["ts"].get<double>() * 1e6);
                 EXPECT_GT(next, at) << name;
@@ -218,8 +218,6 @@ TEST_P(Ddr2Initiators, RandomTrafficFiguresMatchWhatTheInitiatorsSaw) {
         const auto it = sums.find(names[i] + " bytes per 2us");
         ASSERT_NE(it, sums.end()) << names[i];
         const auto& f = m["initiators"][names[i]];
-        EXPECT_EQ(it->second.read, f["read_bytes"].get<std::uint64_t>()) << names[i];
-        EXPECT_EQ(it->second.write, f["written_bytes"].get<std::uint64_t>()) << names[i];
         EXPECT_EQ(it->second.integral_read, f["read_bytes"].get<std::int64_t>()) << names[i];
         EXPECT_EQ(it->second.integral_write, f["written_bytes"].get<std::int64_t>()) << names[i];
     }

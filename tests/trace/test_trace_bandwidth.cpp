@@ -1,8 +1,7 @@
 // The DDR2 bandwidth counters of whole runs (the trace_runs fixture): per initiator, the counter
-// "<initiator> bytes per <window>" holds the bytes of each window of ddr2.trace_bandwidth_window,
-// so its values, and the integral of the step function (value x time to the next sample / window),
-// are the initiator's read and written bytes in the same run's report.json exactly; and those sum
-// to the DDR2 model's totals.
+// "<initiator> bytes per <window>" holds the bytes per window of ddr2.trace_bandwidth_window, so the
+// integral of the step function (value x time to the next sample / window) is the initiator's read
+// and written bytes in the same run's report.json exactly; and those sum to the DDR2 model's totals.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -53,7 +52,6 @@ TEST_P(TraceBandwidth, CountersIntegrateToEachInitiatorsBytes) {
         }
         ++with_traffic;
         ASSERT_NE(it, series.end()) << initiator;
-        std::uint64_t sum_read = 0, sum_write = 0;
         std::int64_t integral_read = 0, integral_write = 0;
         const auto& samples = it->second;
         for (std::size_t i = 0; i < samples.size(); ++i) {
@@ -61,8 +59,9 @@ TEST_P(TraceBandwidth, CountersIntegrateToEachInitiatorsBytes) {
             EXPECT_EQ(at % window_ps, 0) << initiator;
             const auto r = samples[i]["args"]["read"].get<std::uint64_t>();
             const auto w = samples[i]["args"]["write"].get<std::uint64_t>();
-            sum_read += r;
-            sum_write += w;
+            if (i > 0) {
+                EXPECT_TRUE(samples[i]["args"] != samples[i - 1]["args"]) << initiator << ": a repeated value";
+            }
             const std::int64_t next = i + 1 < samples.size() ? ps_of_us(samples[i + 1]["ts"]) : at;
             ASSERT_TRUE(i + 1 == samples.size() || next > at) << initiator << ": samples out of order";
             integral_read += static_cast<std::int64_t>(r) * (next - at) / window_ps;
@@ -70,8 +69,6 @@ TEST_P(TraceBandwidth, CountersIntegrateToEachInitiatorsBytes) {
         }
         EXPECT_EQ(samples.back()["args"]["read"], 0) << initiator << ": the last sample closes the series";
         EXPECT_EQ(samples.back()["args"]["write"], 0) << initiator;
-        EXPECT_EQ(sum_read, read) << initiator;
-        EXPECT_EQ(sum_write, written) << initiator;
         EXPECT_EQ(integral_read, static_cast<std::int64_t>(read)) << initiator;
         EXPECT_EQ(integral_write, static_cast<std::int64_t>(written)) << initiator;
     }

@@ -72,7 +72,7 @@ const TracedRun& traced_run(const std::string& name) {
         if (e.at("name") == "thread_name") r.threads[{e.at("pid"), e.at("tid")}] = e.at("args").at("name");
     }
     for (const Json& e : r.trace.at("traceEvents")) {
-        if (e.at("ph") == "M") continue;
+        if (e.at("ph") == "M" || e.at("ph") == "C") continue;  // counters: test_trace_bandwidth.cpp
         const std::string track = r.processes.at(e.at("pid")) + "/" + r.threads.at({e.at("pid"), e.at("tid")});
         Span s{e.at("name"), ps_of_us(e.at("ts")), e.contains("dur") ? ps_of_us(e.at("dur")) : 0,
                e.contains("args") ? e.at("args") : Json::object()};
@@ -89,14 +89,14 @@ void expect_valid_format(const TracedRun& r, const std::string& level) {
     for (const Json& e : r.trace.at("traceEvents")) {
         ASSERT_TRUE(e.contains("ph") && e.contains("pid") && e.contains("name")) << e.dump();
         const std::string ph = e.at("ph");
-        ASSERT_TRUE(ph == "X" || ph == "i" || ph == "M") << e.dump();
+        ASSERT_TRUE(ph == "X" || ph == "i" || ph == "M" || ph == "C") << e.dump();
         if (ph == "M") continue;
         ++events;
         ASSERT_TRUE(e.at("name").is_string() && e.at("tid").is_number_unsigned() && e.at("ts").is_number()) << e.dump();
         EXPECT_GE(e.at("ts").get<double>(), 0.0);
         if (ph == "X") {
             EXPECT_GE(e.at("dur").get<double>(), 0.0) << e.dump();
-        } else {
+        } else if (ph == "i") {
             EXPECT_EQ(e.at("s"), "t");
         }
         EXPECT_TRUE(r.threads.count({e.at("pid"), e.at("tid")})) << "unnamed track: " << e.dump();
@@ -317,8 +317,11 @@ TEST(TraceFrame, FrameLevelHoldsFramesRunsAndStagesOnly) {
     expect_stages_equal_report(r);
     EXPECT_TRUE(r.spans_under("ddr2", "").empty());
     EXPECT_FALSE(has_track(r, "harris", "ddr2 stalls"));
-    // Frame level is small: tens of events per frame.
-    EXPECT_LT(r.report.at("trace").at("events").get<std::uint64_t>(), 1000u);
+    // Frame level is small: tens of spans and instants per frame (besides the DDR2 bandwidth counters).
+    std::size_t events = 0;
+    for (const auto& [track, list] : r.spans) events += list.size();
+    for (const auto& [track, list] : r.instants) events += list.size();
+    EXPECT_LT(events, 1000u);
 }
 
 TEST(TraceCommand, CommandLevelAddsDdr2CommandsAndCameraLinesAndEndsCleanlyAtTheTimeLimit) {
