@@ -97,7 +97,10 @@ std::string wait_label(std::string part) {
     return part;
 }
 
-std::string percent(double share) { return fmt::format("{:.1f} %", 100 * share); }
+std::string percent(double share) { return fmt::format("{:.2f} %", 100 * share); }
+
+// Wide tables keep each figure on one line and scroll sideways instead of wrapping.
+constexpr const char* kWide = "<div style=\"overflow-x:auto;white-space:nowrap\">";
 
 const char* colour(std::size_t i) {
     static const char* palette[] = {"#4e79a7", "#f28e2b", "#e15759", "#76b7b2", "#59a14f",
@@ -166,7 +169,9 @@ std::string stacked_bars(const std::string& id, const std::string& caption, cons
     }
     out += "</svg>\n<div class=\"legend\">";
     for (std::size_t p = 0; p < parts.size(); ++p)
-        out += fmt::format("<span><i style=\"background:{}\"></i>{}</span>", colour(p), html_escape(parts[p]));
+        if (std::any_of(rows.begin(), rows.end(),
+                        [p](const BarRow& r) { return p < r.values.size() && r.values[p] > 0; }))
+            out += fmt::format("<span><i style=\"background:{}\"></i>{}</span>", colour(p), html_escape(parts[p]));
     return out + "</div>\n</figure>\n";
 }
 
@@ -195,9 +200,13 @@ std::string initiators_html(const Json& metrics) {
         "writes do not hold their initiator); percentiles from a log histogram, at most " +
         html_escape(percent(number(member(metrics, "ddr2"), "latency_percentile_resolution"))) +
         " below the true value. Waits: the latency's parts, mean per request.</p>\n";
-    out +=
-        "<table class=\"records\" id=\"ddr2-initiators\">\n<tr><th>initiator</th><th>command</th><th>requests</th>"
-        "<th>bytes</th><th>bandwidth</th><th>busy</th><th>busy bandwidth</th>";
+    if (member(member(metrics, "ddr2"), "model") == "functional")
+        out +=
+            "<p class=\"note\">ddr2.model is functional: every access takes the configured ddr2.latency (all of it "
+            "transfer), and the CPU reaches the memory through DMI, which no counter sees.</p>\n";
+    out += std::string(kWide) +
+           "<table class=\"records\" id=\"ddr2-initiators\">\n<tr><th>initiator</th><th>command</th><th>requests</th>"
+           "<th>bytes</th><th>bandwidth</th><th>busy</th><th>busy bandwidth</th>";
     for (const char* f : kLatencyFigures) out += "<th>latency " + std::string(f) + "</th>";
     for (std::size_t i = 0; i < parts.size(); ++i)
         if (any[i]) out += "<th>" + html_escape(wait_label(parts[i])) + "</th>";
@@ -216,7 +225,7 @@ std::string initiators_html(const Json& metrics) {
             if (i < any.size() && any[i]) out += td_num(engineering(s.wait_ns[i].second * 1e-9, "s"));
         out += "</tr>\n";
     }
-    out += "</table>\n";
+    out += "</table></div>\n";
     std::string zero;
     for (std::size_t i = 0; i < parts.size(); ++i)
         if (!any[i]) zero += (zero.empty() ? "" : ", ") + wait_label(parts[i]);
@@ -241,9 +250,9 @@ std::string cores_html(const Json& metrics) {
         "<p class=\"note\">Busy: the core working on a job; stalled: a job waiting (Harris: for DDR2, by the "
         "reason of the awaited access; EKF: for its store); idle: no job, or a finished job the firmware has not "
         "collected. Shares of the simulated run (&lt;core&gt;.activity in report.json).</p>\n";
-    out += "<table class=\"records\" id=\"core-activity-table\">\n<tr><th>core</th>";
-    for (const std::string& p : parts) out += "<th>" + html_escape(p) + "</th>";
-    out += "</tr>\n";
+    out += std::string(kWide) +
+           "<table class=\"records\" id=\"core-activity-table\">\n<tr><th>core</th><th>busy</th><th>stalled</th>"
+           "<th>stalled by reason</th><th>idle</th></tr>\n";
     std::vector<BarRow> bars;
     for (const Activity& a : cores) {
         BarRow row{a.core, std::vector<double>(parts.size(), 0.0)};
@@ -252,13 +261,20 @@ std::string cores_html(const Json& metrics) {
         for (const auto& [reason, s] : a.stalls)
             row.values[static_cast<std::size_t>(std::find(parts.begin(), parts.end(), "stalled: " + reason) -
                                                 parts.begin())] = s;
-        out += "<tr>" + td(a.core);
-        for (const double v : row.values)
-            out += td_num(engineering(v, "s") + " (" + percent(a.run_s > 0 ? v / a.run_s : 0.0) + ")");
-        out += "</tr>\n";
+        const auto time_and_share = [&](double v) {
+            return engineering(v, "s") + " (" + percent(a.run_s > 0 ? v / a.run_s : 0.0) + ")";
+        };
+        double stalled = 0;
+        std::string reasons;
+        for (const auto& [reason, s] : a.stalls) {
+            stalled += s;
+            if (s > 0) reasons += (reasons.empty() ? "" : ", ") + reason + " " + time_and_share(s);
+        }
+        out += "<tr>" + td(a.core) + td_num(time_and_share(a.busy_s)) + td_num(time_and_share(stalled)) +
+               td(reasons.empty() ? "none" : reasons) + td_num(time_and_share(a.idle_s)) + "</tr>\n";
         bars.push_back(std::move(row));
     }
-    out += "</table>\n";
+    out += "</table></div>\n";
     out += stacked_bars("core-activity", "Where each core's time went", parts, bars, "s", 1.0);
     return out + "</section>\n";
 }
