@@ -89,10 +89,11 @@ std::vector<Activity> activities_of(const Json& metrics) {
     return out;
 }
 
+// "queue_wait" -> "queue", "fifo_full_wait" -> "fifo full".
 std::string wait_label(std::string part) {
-    for (const char* tail : {"_wait"})
-        if (part.size() > std::string(tail).size() && part.substr(part.size() - std::string(tail).size()) == tail)
-            part.resize(part.size() - std::string(tail).size());
+    const std::string tail = "_wait";
+    if (part.size() > tail.size() && part.compare(part.size() - tail.size(), tail.size(), tail) == 0)
+        part.resize(part.size() - tail.size());
     std::replace(part.begin(), part.end(), '_', ' ');
     return part;
 }
