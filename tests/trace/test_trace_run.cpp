@@ -326,8 +326,11 @@ TEST(TraceFrame, FrameLevelHoldsFramesRunsAndStagesOnly) {
     expect_stages_equal_report(r);
     EXPECT_TRUE(r.spans_under("ddr2", "").empty());
     EXPECT_FALSE(has_track(r, "harris", "ddr2 stalls"));
-    // Frame level is small: tens of events per frame.
-    EXPECT_LT(r.report.at("trace").at("events").get<std::uint64_t>(), 1000u);
+    // Frame level is small: tens of spans and instants per frame (besides the DDR2 bandwidth counters).
+    std::size_t events = 0;
+    for (const auto& [track, list] : r.spans) events += list.size();
+    for (const auto& [track, list] : r.instants) events += list.size();
+    EXPECT_LT(events, 1000u);
 }
 
 TEST(TraceCommand, CommandLevelAddsDdr2CommandsAndCameraLinesAndEndsCleanlyAtTheTimeLimit) {

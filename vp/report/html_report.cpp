@@ -14,6 +14,7 @@
 
 #include "core/number_format.h"
 #include "core/output_file.h"
+#include "vp/report/memory_figures.h"
 
 namespace rvp {
 
@@ -745,6 +746,7 @@ std::string render_html_report(const Json& report, const std::string& run_dir, c
     body += corner_latency_section(metrics);
     body += slam_section(metrics, run_dir);
     body += ddr2_section(metrics);
+    body += report::memory_figures_html(metrics);
     body += cpu_section(metrics);
     body += files_section(run_dir, page_name, metrics);
     body += config_section(report);
@@ -758,6 +760,8 @@ std::string render_html_report(const Json& report, const std::string& run_dir, c
                                                           {"corner-latency", "corner latency"},
                                                           {"slam", "SLAM"},
                                                           {"ddr2", "DDR2"},
+                                                          {"memory", "DDR2 per initiator"},
+                                                          {"cores", "cores"},
                                                           {"cpu", "CPU"},
                                                           {"files", "files"},
                                                           {"config", "config"},
