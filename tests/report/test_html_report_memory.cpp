@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/number_format.h"
+
 #include "tests/report/report_test_support.h"
 #include "vp/report/html_report.h"
 #include "vp/report/memory_figures.h"
@@ -117,7 +119,7 @@ TEST_P(MemoryFigures, PageShowsTheTableAndBarsOfTheReport) {
                 EXPECT_NE(memory.find("<tr><td>" + name + "</td><td>" + command + "</td>"), std::string::npos)
                     << name << " " << command;
             }
-        totals.push_back(rvp::report::engineering(
+        totals.push_back(rvp::format_si(
             (f["read"]["bandwidth_MBps"].get<double>() + f["write"]["bandwidth_MBps"].get<double>()) * 1e6, "B/s"));
     }
     EXPECT_EQ(count(memory, "<tr><td>"), streams);
@@ -158,14 +160,5 @@ TEST_P(MemoryFigures, BrowserRendersTheNewSections) {
 
 INSTANTIATE_TEST_SUITE_P(Runs, MemoryFigures, ::testing::Values("corner_budget_ideal", "door_approach_tlm"),
                          [](const ::testing::TestParamInfo<const char*>& info) { return std::string(info.param); });
-
-TEST(Engineering, ThreeDigitsAndAPrefix) {
-    EXPECT_EQ(rvp::report::engineering(9.92299e+06, "B/s"), "9.92 MB/s");
-    EXPECT_EQ(rvp::report::engineering(5.12986e-09, "s"), "5.13 ns");
-    EXPECT_EQ(rvp::report::engineering(999.7, "B"), "1.00 kB");
-    EXPECT_EQ(rvp::report::engineering(123.4, "B"), "123 B");
-    EXPECT_EQ(rvp::report::engineering(0, "s"), "0 s");
-    EXPECT_EQ(rvp::report::engineering(-0.0421, "s"), "-42.1 ms");
-}
 
 }  // namespace

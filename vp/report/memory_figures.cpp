@@ -8,6 +8,7 @@
 
 #include <fmt/core.h>
 
+#include "core/number_format.h"
 #include "vp/report/html_report.h"
 
 namespace rvp::report {
@@ -147,7 +148,7 @@ std::string stacked_bars(const std::string& id, const std::string& caption, cons
         out += fmt::format("<line class=\"grid\" x1=\"{:.2f}\" y1=\"{}\" x2=\"{:.2f}\" y2=\"{}\"/>", x, top - 4, x,
                            height);
         out += fmt::format("<text class=\"tick\" x=\"{:.2f}\" y=\"{}\">{}</text>\n", x, top - 8,
-                           html_escape(engineering(t * scale_to_unit, unit)));
+                           html_escape(format_si(t * scale_to_unit, unit)));
     }
     for (std::size_t r = 0; r < rows.size(); ++r) {
         const int y = top + gap + static_cast<int>(r) * (row_h + gap);
@@ -162,11 +163,11 @@ std::string stacked_bars(const std::string& id, const std::string& caption, cons
                 "<rect class=\"seg\" data-part=\"{}\" x=\"{:.3f}\" y=\"{}\" width=\"{:.3f}\" height=\"{}\" "
                 "fill=\"{}\"><title>{} {}: {}</title></rect>",
                 html_escape(parts[p]), x, y, v * scale, row_h, colour(p), html_escape(rows[r].label),
-                html_escape(parts[p]), html_escape(engineering(v * scale_to_unit, unit)));
+                html_escape(parts[p]), html_escape(format_si(v * scale_to_unit, unit)));
             x += v * scale;
         }
         out += fmt::format("<text class=\"total\" x=\"{:.2f}\" y=\"{}\">{}</text>\n", x + 4, y + row_h - 4,
-                           html_escape(engineering(sum * scale_to_unit, unit)));
+                           html_escape(format_si(sum * scale_to_unit, unit)));
     }
     out += "</svg>\n<div class=\"legend\">";
     for (std::size_t p = 0; p < parts.size(); ++p)
@@ -218,12 +219,12 @@ std::string initiators_html(const Json& metrics) {
         bars.back().values.push_back(s.bandwidth_MBps);
         if (s.requests == 0) continue;
         out += "<tr>" + td(s.initiator) + td(s.command) +
-               td_num(fmt::format("{}", static_cast<std::uint64_t>(s.requests))) + td_num(engineering(s.bytes, "B")) +
-               td_num(engineering(s.bandwidth_MBps * 1e6, "B/s")) + td_num(engineering(s.busy_s, "s")) +
-               td_num(engineering(s.busy_bandwidth_MBps * 1e6, "B/s"));
-        for (const auto& [figure, ns] : s.latency_ns) out += td_num(engineering(ns * 1e-9, "s"));
+               td_num(fmt::format("{}", static_cast<std::uint64_t>(s.requests))) + td_num(format_si(s.bytes, "B")) +
+               td_num(format_si(s.bandwidth_MBps * 1e6, "B/s")) + td_num(format_si(s.busy_s, "s")) +
+               td_num(format_si(s.busy_bandwidth_MBps * 1e6, "B/s"));
+        for (const auto& [figure, ns] : s.latency_ns) out += td_num(format_si(ns * 1e-9, "s"));
         for (std::size_t i = 0; i < s.wait_ns.size(); ++i)
-            if (i < any.size() && any[i]) out += td_num(engineering(s.wait_ns[i].second * 1e-9, "s"));
+            if (i < any.size() && any[i]) out += td_num(format_si(s.wait_ns[i].second * 1e-9, "s"));
         out += "</tr>\n";
     }
     out += "</table></div>\n";
@@ -263,7 +264,7 @@ std::string cores_html(const Json& metrics) {
             row.values[static_cast<std::size_t>(std::find(parts.begin(), parts.end(), "stalled: " + reason) -
                                                 parts.begin())] = s;
         const auto time_and_share = [&](double v) {
-            return engineering(v, "s") + " (" + percent(a.run_s > 0 ? v / a.run_s : 0.0) + ")";
+            return format_si(v, "s") + " (" + percent(a.run_s > 0 ? v / a.run_s : 0.0) + ")";
         };
         double stalled = 0;
         std::string reasons;
@@ -282,22 +283,6 @@ std::string cores_html(const Json& metrics) {
 
 }  // namespace
 
-std::string engineering(double value, const std::string& unit) {
-    if (value == 0 || !std::isfinite(value)) return fmt::format("{} {}", value == 0 ? 0.0 : value, unit);
-    static const char* prefixes[] = {"p", "n", "\u00b5", "m", "", "k", "M", "G", "T"};
-    int exponent = static_cast<int>(std::floor(std::log10(std::fabs(value)) / 3));
-    exponent = std::clamp(exponent, -4, 4);
-    double scaled = value / std::pow(1000.0, exponent);
-    // Rounding to three digits may carry into the next prefix (999.6 -> 1.00 k).
-    if (std::fabs(scaled) >= 999.5 && exponent < 4) {
-        ++exponent;
-        scaled /= 1000;
-    }
-    const double a = std::fabs(scaled);
-    const int decimals = a >= 100 ? 0 : a >= 10 ? 1 : 2;
-    return fmt::format("{:.{}f} {}{}", scaled, decimals, prefixes[exponent + 4], unit);
-}
-
 std::string memory_figures_html(const Json& metrics) { return initiators_html(metrics) + cores_html(metrics); }
 
 std::string memory_figures_text(const Json& metrics) {
@@ -314,13 +299,13 @@ std::string memory_figures_text(const Json& metrics) {
             if (w.second > largest.second) largest = w;
         const auto latency = [&](const char* figure) {
             for (const auto& [f, ns] : s.latency_ns)
-                if (f == figure) return engineering(ns * 1e-9, "s");
+                if (f == figure) return format_si(ns * 1e-9, "s");
             return std::string();
         };
         out += fmt::format("  {:<13} {:<5} {:>9} {:>11}  latency {} / {} / {}  ({} {})\n", s.initiator, s.command,
-                           engineering(s.bytes, "B"), engineering(s.bandwidth_MBps * 1e6, "B/s"), latency("p50"),
+                           format_si(s.bytes, "B"), format_si(s.bandwidth_MBps * 1e6, "B/s"), latency("p50"),
                            latency("p99"), latency("max"), wait_label(largest.first),
-                           engineering(largest.second * 1e-9, "s"));
+                           format_si(largest.second * 1e-9, "s"));
     }
     for (const Activity& a : activities_of(metrics)) {
         if (!(a.run_s > 0) || a.idle_s >= a.run_s) continue;  // a core that never ran says nothing
@@ -332,7 +317,7 @@ std::string memory_figures_text(const Json& metrics) {
         }
         out += fmt::format("{} activity: busy {}, stalled {}{}, idle {} of {}\n", a.core, percent(a.busy_s / a.run_s),
                            percent(stalled / a.run_s), reasons.empty() ? "" : " (" + reasons + ")",
-                           percent(a.idle_s / a.run_s), engineering(a.run_s, "s"));
+                           percent(a.idle_s / a.run_s), format_si(a.run_s, "s"));
     }
     return out;
 }

@@ -16,8 +16,4 @@ std::string memory_figures_html(const nlohmann::ordered_json& metrics);
 // The terminal: one line per initiator and command with traffic, one line per core with runs.
 std::string memory_figures_text(const nlohmann::ordered_json& metrics);
 
-// `value` in engineering notation with three significant digits and an SI prefix before `unit`
-// (1.23e7, "B/s" -> "12.3 MB/s"; 5.13e-9, "s" -> "5.13 ns").
-std::string engineering(double value, const std::string& unit);
-
 }  // namespace rvp::report
