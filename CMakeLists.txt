@@ -16,6 +16,7 @@ set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG")
 option(RVP_WERROR "Treat compiler warnings as errors (CI)" OFF)
 option(RVP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RVP_FIRMWARE "Cross-compile the RISC-V firmware" ON)
+option(RVP_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang; scripts/fuzz configures build/fuzz)" OFF)
 
 find_program(CCACHE ccache)
 if(CCACHE)
@@ -32,6 +33,14 @@ if(RVP_SANITIZE)
   # the sanitizers instrument the code; the normal build keeps the warning.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
                       -Wno-maybe-uninitialized)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(RVP_FUZZ)
+  # Coverage feedback and the sanitizers in every library the harnesses link; the harnesses add
+  # libFuzzer's main (tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -12,6 +12,6 @@ endfunction()
 
 # One folder per area; each test file tests one model. No existence check: a renamed or missing
 # area is a configure error, not a set of tests that silently stop running.
-foreach(area config models cpu fpu gdb harris stereo calibrate stereo_fw slam_fw ekf ekf_engine world platform scenarios replay ddr2 camera encoders report trace sweep xbee_client xbee dvi contract)
+foreach(area config models cpu fpu gdb harris stereo calibrate stereo_fw slam_fw ekf ekf_engine world platform scenarios replay ddr2 camera encoders report trace sweep xbee_client xbee dvi contract fuzz)
   add_subdirectory(${area})
 endforeach()

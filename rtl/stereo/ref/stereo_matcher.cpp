@@ -118,10 +118,12 @@ SupportLists support_lists(const LabelStore& store, const std::vector<Corner>& c
         lists.first.push_back(0);
         return lists;
     }
-    const auto [dx_min, dx_max] = std::minmax_element(store.dx.begin(), store.dx.end());
-    const auto [dy_min, dy_max] = std::minmax_element(store.dy.begin(), store.dy.end());
-    const int columns = (*dx_max - *dx_min) / cell + 1, rows = (*dy_max - *dy_min) / cell + 1;
-    auto cell_of = [&](int l) { return ((store.dy[l] - *dy_min) / cell) * columns + (store.dx[l] - *dx_min) / cell; };
+    // Plain variables, not structured bindings: C++17 lets no lambda capture those (clang refuses).
+    const auto dx_range = std::minmax_element(store.dx.begin(), store.dx.end());
+    const auto dy_range = std::minmax_element(store.dy.begin(), store.dy.end());
+    const int dx_min = *dx_range.first, dy_min = *dy_range.first;
+    const int columns = (*dx_range.second - dx_min) / cell + 1, rows = (*dy_range.second - dy_min) / cell + 1;
+    auto cell_of = [&](int l) { return ((store.dy[l] - dy_min) / cell) * columns + (store.dx[l] - dx_min) / cell; };
     // Cell contents as one array (counting sort), each cell in label order.
     std::vector<int> cell_first(static_cast<std::size_t>(columns) * rows + 1, 0), in_cell(label_count);
     for (int l = 0; l < label_count; ++l) ++cell_first[cell_of(l) + 1];
@@ -133,7 +135,7 @@ SupportLists support_lists(const LabelStore& store, const std::vector<Corner>& c
     for (int l = 0; l < label_count; ++l) {
         lists.first.push_back(static_cast<int>(lists.labels.size()));
         const int i = owner[l];
-        const int column = (store.dx[l] - *dx_min) / cell, row = (store.dy[l] - *dy_min) / cell;
+        const int column = (store.dx[l] - dx_min) / cell, row = (store.dy[l] - dy_min) / cell;
         found.clear();
         for (int r = std::max(row - 1, 0); r <= std::min(row + 1, rows - 1); ++r)
             for (int c = std::max(column - 1, 0); c <= std::min(column + 1, columns - 1); ++c)
