@@ -25,3 +25,6 @@ if(RVP_FUZZ)
   get_property(fuzzers GLOBAL PROPERTY RVP_FUZZERS)
   add_custom_target(fuzzers DEPENDS ${fuzzers})
 endif()
+
+# What the fuzzers found, through the real loaders in the normal build.
+rvp_add_gtest(test_fuzz_regressions SOURCES test_fuzz_regressions.cpp LIBS rvp_stereo_ref)
