@@ -51,18 +51,20 @@ void read_file(const std::string& path, std::map<std::string, Found>& found, std
         // file says (`rows: s` reads as 2^31 - 1: a 48 GiB allocation, found by tests/fuzz).
         // Every matrix here is at most 3x3 or 1x14 (D).
         constexpr int kMaxDimension = 16;
-        const cv::FileNode rows = node["rows"], cols = node["cols"], data = node["data"];
-        if (!node.isMap() || !rows.isInt() || !cols.isInt() || !data.isSeq())
-            throw InputError(path + ": " + name + " is not an opencv-matrix (rows, cols, dt and data)");
-        const int row_count = static_cast<int>(rows), col_count = static_cast<int>(cols);
-        if (row_count < 1 || row_count > kMaxDimension || col_count < 1 || col_count > kMaxDimension)
-            throw InputError(path + ": " + name + " is " + std::to_string(row_count) + "x" + std::to_string(col_count) +
-                             "; allowed: 1.." + std::to_string(kMaxDimension) + " rows and columns");
-        if (data.size() != static_cast<std::size_t>(row_count) * static_cast<std::size_t>(col_count))
-            throw InputError(path + ": " + name + " has " + std::to_string(data.size()) + " values for " +
-                             std::to_string(row_count) + "x" + std::to_string(col_count));
+        if (!node.isMap()) throw InputError(path + ": " + name + " is not an opencv-matrix (rows, cols, dt and data)");
         cv::Mat m;
         try {
+            const cv::FileNode rows = node["rows"], cols = node["cols"], data = node["data"];
+            if (!rows.isInt() || !cols.isInt() || !data.isSeq())
+                throw InputError(path + ": " + name + " is not an opencv-matrix (rows, cols, dt and data)");
+            const int row_count = static_cast<int>(rows), col_count = static_cast<int>(cols);
+            if (row_count < 1 || row_count > kMaxDimension || col_count < 1 || col_count > kMaxDimension)
+                throw InputError(path + ": " + name + " is " + std::to_string(row_count) + "x" +
+                                 std::to_string(col_count) + "; allowed: 1.." + std::to_string(kMaxDimension) +
+                                 " rows and columns");
+            if (data.size() != static_cast<std::size_t>(row_count) * static_cast<std::size_t>(col_count))
+                throw InputError(path + ": " + name + " has " + std::to_string(data.size()) + " values for " +
+                                 std::to_string(row_count) + "x" + std::to_string(col_count));
             node >> m;
         } catch (const cv::Exception& e) {
             throw InputError(path + ": " + name + " is not an opencv-matrix (" + e.err + ")");
