@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <fstream>
 #include <map>
 
@@ -43,6 +44,12 @@ void read_file(const std::string& path, std::map<std::string, Found>& found, std
             throw InputError(path + ": cannot open calibration file (missing or unreadable)");
     } catch (const cv::Exception& e) {
         throw InputError(path + ": not a valid OpenCV YAML/XML calibration file (" + e.err + ")");
+    } catch (const InputError&) {
+        throw;
+    } catch (const std::exception& e) {
+        // OpenCV's parser also lets standard exceptions out: a std::length_error for a broken
+        // header (found by tests/fuzz).
+        throw InputError(path + ": not a valid OpenCV YAML/XML calibration file (" + e.what() + ")");
     }
     for (const char* name : {"M1", "D1", "M2", "D2", "R", "T"}) {
         const cv::FileNode node = storage[name];
@@ -68,6 +75,10 @@ void read_file(const std::string& path, std::map<std::string, Found>& found, std
             node >> m;
         } catch (const cv::Exception& e) {
             throw InputError(path + ": " + name + " is not an opencv-matrix (" + e.err + ")");
+        } catch (const InputError&) {
+            throw;
+        } catch (const std::exception& e) {
+            throw InputError(path + ": " + name + " is not an opencv-matrix (" + e.what() + ")");
         }
         if (m.empty() || m.channels() != 1)
             throw InputError(path + ": " + name + " is not a one-channel opencv-matrix");
