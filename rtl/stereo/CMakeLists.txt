@@ -6,7 +6,7 @@ add_library(rvp_stereo_ref STATIC
   ref/triangulation.cpp
   ref/stereo_keys.cpp)
 target_include_directories(rvp_stereo_ref PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(rvp_stereo_ref PUBLIC rvp_image rvp_config Eigen3::Eigen ${OpenCV_LIBS})
+target_link_libraries(rvp_stereo_ref PUBLIC rvp_image rvp_config Eigen3::Eigen ${OpenCV_LIBS} PRIVATE yaml-cpp)
 target_compile_definitions(rvp_stereo_ref PUBLIC
   RVP_STEREO_THESIS_CALIBRATION="${CMAKE_CURRENT_SOURCE_DIR}/ref/thesis_calibration.yml"
   RVP_STEREO_OPENCV_SAMPLES_RIG="${CMAKE_CURRENT_SOURCE_DIR}/ref/opencv_samples_rig.yml")

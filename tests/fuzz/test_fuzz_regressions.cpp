@@ -28,7 +28,7 @@ TEST(FuzzRegressions, CalibrationFilesAreInputErrors) {
             (void)rvp::stereo::read_stereo_calibration({file});
             ADD_FAILURE() << file << " accepted";
         } catch (const rvp::InputError& e) {
-            EXPECT_EQ(std::string(e.what()).rfind(file + ": ", 0), 0u) << e.what();
+            EXPECT_EQ(std::string(e.what()).rfind(file + ":", 0), 0u) << e.what();  // FILE: or FILE:LINE:COL:
         }
     }
 }

@@ -9,6 +9,7 @@
 #include <Eigen/LU>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "core/input_error.h"
 #include "core/input_file.h"
@@ -36,8 +37,26 @@ struct Found {
     std::string file;
 };
 
+// A YAML calibration file is parsed by yaml-cpp before OpenCV sees it: OpenCV 4.6's parser loops
+// forever on some malformed files (a 304-byte one found by tests/fuzz, regressions/calibration/
+// parser_hang.yml); yaml-cpp refuses them with a line and column. OpenCV's "%YAML:1.0" first line
+// is not YAML 1.2's directive syntax: it is blanked, keeping the line numbers.
+void check_yaml_syntax(const std::string& path) {
+    std::string text = read_input_file(path, input_limit::kText, "calibration file");
+    const std::size_t first = text.find_first_not_of(" \t\r\n");
+    if (first != std::string::npos && text[first] == '<') return;  // XML: OpenCV's own parser only
+    if (text.rfind("%YAML:", 0) == 0)
+        text.replace(0, text.find('\n') == std::string::npos ? text.size() : text.find('\n'), "");
+    try {
+        (void)YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+        throw InputError(Origin{path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
+    }
+}
+
 void read_file(const std::string& path, std::map<std::string, Found>& found, std::map<std::string, Found>& scalars) {
     check_input_file(path, input_limit::kText, "calibration file");
+    check_yaml_syntax(path);
     cv::FileStorage storage;
     try {
         if (!storage.open(path, cv::FileStorage::READ))
