@@ -37,26 +37,86 @@ struct Found {
     std::string file;
 };
 
-// A YAML calibration file is parsed by yaml-cpp before OpenCV sees it: OpenCV 4.6's parser loops
-// forever on some malformed files (a 304-byte one found by tests/fuzz, regressions/calibration/
-// parser_hang.yml); yaml-cpp refuses them with a line and column. OpenCV's "%YAML:1.0" first line
-// is not YAML 1.2's directive syntax: it is blanked, keeping the line numbers.
-void check_yaml_syntax(const std::string& path) {
+// A YAML calibration file is read with yaml-cpp, not OpenCV: OpenCV 4.6's YAML parser loops
+// forever on some malformed files (two found by tests/fuzz, regressions/calibration/parser_hang*.yml)
+// and gives no line numbers. Same keys and layout as OpenCV's (!!opencv-matrix: rows, cols, dt,
+// data). OpenCV's "%YAML:1.0" first line is not YAML 1.2's directive syntax: it is blanked,
+// keeping the line numbers. Returns false for an XML file, left to OpenCV.
+bool read_yaml_file(const std::string& path, std::map<std::string, Found>& found,
+                    std::map<std::string, Found>& scalars) {
     std::string text = read_input_file(path, input_limit::kText, "calibration file");
     const std::size_t first = text.find_first_not_of(" \t\r\n");
-    if (first != std::string::npos && text[first] == '<') return;  // XML: OpenCV's own parser only
-    if (text.rfind("%YAML:", 0) == 0)
-        text.replace(0, text.find('\n') == std::string::npos ? text.size() : text.find('\n'), "");
+    if (first != std::string::npos && text[first] == '<') return false;
+    if (text.rfind("%YAML:", 0) == 0) text.erase(0, std::min(text.find('\n'), text.size()));
+    YAML::Node loaded;
     try {
-        (void)YAML::Load(text);
+        loaded = YAML::Load(text);
     } catch (const YAML::Exception& e) {
         throw InputError(Origin{path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax: " + e.msg);
     }
+    const YAML::Node& root = loaded;  // const: lookups insert nothing
+    if (!root.IsMap()) throw InputError(path + ": a calibration file must be a YAML mapping (M1 D1 M2 D2 R T)");
+    auto at = [&](const YAML::Node& n) { return Origin{path, n.Mark().line + 1, n.Mark().column + 1}; };
+    // Every matrix here is at most 3x3 or 1x14 (D).
+    constexpr int kMaxDimension = 16;
+    for (const char* name : {"M1", "D1", "M2", "D2", "R", "T"}) {
+        const YAML::Node node = root[name];
+        if (!node || node.IsNull()) continue;
+        const std::string what = std::string(name) + " is not an opencv-matrix (rows, cols, dt and data)";
+        if (!node.IsMap() || !node["rows"] || !node["cols"] || !node["data"] || !node["data"].IsSequence())
+            throw InputError(at(node), what);
+        int rows = 0, cols = 0;
+        try {
+            rows = node["rows"].as<int>();
+            cols = node["cols"].as<int>();
+        } catch (const YAML::Exception&) {
+            throw InputError(at(node), what);
+        }
+        if (rows < 1 || rows > kMaxDimension || cols < 1 || cols > kMaxDimension)
+            throw InputError(at(node), std::string(name) + " is " + std::to_string(rows) + "x" + std::to_string(cols) +
+                                           "; allowed: 1.." + std::to_string(kMaxDimension) + " rows and columns");
+        const YAML::Node data = node["data"];
+        if (data.size() != static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols))
+            throw InputError(at(data), std::string(name) + " has " + std::to_string(data.size()) + " values for " +
+                                           std::to_string(rows) + "x" + std::to_string(cols));
+        cv::Mat m(rows, cols, CV_64F);
+        for (int i = 0; i < rows * cols; ++i) {
+            const YAML::Node v = data[static_cast<std::size_t>(i)];
+            double value = 0;
+            try {
+                value = v.as<double>();
+            } catch (const YAML::Exception&) {
+                throw InputError(at(v),
+                                 std::string(name) + " holds '" + (v.IsScalar() ? v.Scalar() : "") + "', not a number");
+            }
+            if (!std::isfinite(value)) throw InputError(at(v), std::string(name) + " holds a value that is not finite");
+            m.at<double>(i / cols, i % cols) = value;
+        }
+        found[name] = Found{m, path};
+    }
+    if (const YAML::Node unit = root["T_unit"]; unit && !unit.IsNull()) {
+        const std::string text_unit = unit.IsScalar() ? unit.Scalar() : std::string();
+        const double mm = text_unit == "mm" ? 1.0 : text_unit == "cm" ? 10.0 : text_unit == "m" ? 1000.0 : 0.0;
+        if (mm == 0) throw InputError(at(unit), "T_unit must be mm, cm or m (the unit of T)");
+        if (auto t = found.find("T"); t != found.end() && t->second.file == path) t->second.value *= mm;
+    }
+    for (const char* name : {"image_width", "image_height"}) {
+        const YAML::Node node = root[name];
+        if (!node || node.IsNull()) continue;
+        int value = 0;
+        try {
+            value = node.as<int>();
+        } catch (const YAML::Exception&) {
+            throw InputError(at(node), std::string(name) + " must be an integer");
+        }
+        scalars[name] = Found{cv::Mat(1, 1, CV_64F, cv::Scalar(value)), path};
+    }
+    return true;
 }
 
 void read_file(const std::string& path, std::map<std::string, Found>& found, std::map<std::string, Found>& scalars) {
     check_input_file(path, input_limit::kText, "calibration file");
-    check_yaml_syntax(path);
+    if (read_yaml_file(path, found, scalars)) return;
     cv::FileStorage storage;
     try {
         if (!storage.open(path, cv::FileStorage::READ))
