@@ -97,7 +97,8 @@ TEST(StereoCalibrationFile, SaveAndLoadRoundTrip) {
 
 TEST(StereoCalibrationFile, BadFilesNameTheFileAndTheReason) {
     expect_input_error(temp_path("does_not_exist.yml"), "cannot open");
-    expect_input_error(write_file("garbage.yml", "%YAML:1.0\nM1: [ unterminated\n"), "not a valid");
+    expect_input_error(write_file("garbage.yml", "%YAML:1.0\nM1: [ unterminated\n"),
+                       "YAML syntax");  // with its line and column
     expect_input_error(write_file("no_m2.yml", calibration_text(kVector5, false)), "missing matrix M2");
     expect_input_error(
         write_file("short_d1.yml",
