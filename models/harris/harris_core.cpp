@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstring>
 
 #include <fmt/core.h>
@@ -579,6 +580,7 @@ void HarrisCore::sequencer() {
             buffers.push_back({{"CORNER_ADDR", job.corners}, std::uint64_t{job.corner_max} * harris::kCornerBytes});
         if (!check_buffers(buffers)) continue;
         const auto host_start = std::chrono::steady_clock::now();
+        const std::clock_t host_cpu_start = std::clock();
 
         draining_ = true;
         if (store_onchip_) {
@@ -589,6 +591,7 @@ void HarrisCore::sequencer() {
         }
         draining_ = false;
         host_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - host_start).count();
+        host_cpu_seconds_ += static_cast<double>(std::clock() - host_cpu_start) / CLOCKS_PER_SEC;
         if (run_.stopped() || epoch != epoch_) {
             trace_stages_.clear();
             continue;
@@ -620,7 +623,12 @@ nlohmann::ordered_json HarrisCore::host_metrics() const {
     for (const HarrisRun& r : runs_) cycles += r.cycles;
     return {{"wall_s", host_seconds_},
             {"cycles", cycles},
-            {"cycles_per_s", host_seconds_ > 0 ? static_cast<double>(cycles) / host_seconds_ : 0.0}};
+            {"cycles_per_s", host_seconds_ > 0 ? static_cast<double>(cycles) / host_seconds_ : 0.0},
+            // The process's CPU time over the same spans: what the figures are on a shared machine,
+            // where wall time also counts other processes. Both include everything the simulation
+            // runs while the core is busy (cameras, DDR2, CPU), not only the core model.
+            {"cpu_s", host_cpu_seconds_},
+            {"cycles_per_cpu_s", host_cpu_seconds_ > 0 ? static_cast<double>(cycles) / host_cpu_seconds_ : 0.0}};
 }
 
 std::vector<std::string> HarrisCore::low_corner_warnings() const {

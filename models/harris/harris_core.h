@@ -174,6 +174,7 @@ private:
     bool reading_ = false;
 
     double host_seconds_ = 0;
+    double host_cpu_seconds_ = 0;
     std::uint64_t runs_refused_ = 0, bursts_read_ = 0, bursts_written_ = 0;
     unsigned reads_in_flight_ = 0, max_reads_in_flight_ = 0;
 

@@ -30,6 +30,12 @@ set(RVP_HARRIS_VERILOG
   verilog/harris_stream_position.v
   verilog/harris_flag_delay.v)
 rvp_verilate(rvp_harris_verilated TOP harris_core SOURCES ${RVP_HARRIS_VERILOG})
+# One variant per split pass (harris_core's PARTS): a Stage1 pass clocks only stage 1, a Stage2 pass
+# only stage 2 and the NMS, where the whole core evaluates both parts' logic on every clock.
+rvp_verilate(rvp_harris_verilated_stage1 TOP harris_core PREFIX Vharris_core_stage1 SOURCES ${RVP_HARRIS_VERILOG}
+             VERILATOR_ARGS -GPARTS=1)
+rvp_verilate(rvp_harris_verilated_stage2 TOP harris_core PREFIX Vharris_core_stage2 SOURCES ${RVP_HARRIS_VERILOG}
+             VERILATOR_ARGS -GPARTS=2)
 # The waveform variant (robot-vp --wave harris): same Verilog with FST tracing, class Vharris_core_fst.
 rvp_verilate(rvp_harris_verilated_fst TOP harris_core PREFIX Vharris_core_fst TRACE_FST SOURCES ${RVP_HARRIS_VERILOG})
 
@@ -38,7 +44,8 @@ add_library(rvp_harris_cycles INTERFACE)
 target_include_directories(rvp_harris_cycles INTERFACE ${CMAKE_SOURCE_DIR})
 
 add_library(rvp_harris_rtl STATIC rtl_model/harris_rtl.cpp rtl_model/harris_rtl_frame.cpp)
-target_link_libraries(rvp_harris_rtl PUBLIC rvp_harris_ref rvp_harris_cycles PRIVATE rvp_harris_verilated rvp_harris_verilated_fst)
+target_link_libraries(rvp_harris_rtl PUBLIC rvp_harris_ref rvp_harris_cycles PRIVATE rvp_harris_verilated rvp_harris_verilated_stage1
+                      rvp_harris_verilated_stage2 rvp_harris_verilated_fst)
 
 add_executable(bench_harris_rtl rtl_model/bench_harris_rtl.cpp)
 target_link_libraries(bench_harris_rtl PRIVATE rvp_harris_rtl CLI11::CLI11 nlohmann_json::nlohmann_json)

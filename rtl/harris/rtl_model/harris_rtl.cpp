@@ -7,6 +7,8 @@
 
 #include "Vharris_core.h"
 #include "Vharris_core_fst.h"
+#include "Vharris_core_stage1.h"
+#include "Vharris_core_stage2.h"
 #include "verilated_fst_c.h"
 #include "core/input_error.h"
 
@@ -24,12 +26,18 @@ GradientProductSums unpack_store_word(std::uint64_t word) {
     return {field(0), field(16), field(32)};
 }
 
-// Both Verilated builds of the core have the same ports, so every port-level operation is written
-// once, for either (with_core picks the one this driver runs).
+// Every Verilated build of the core has the same ports, so every port-level operation is written
+// once, for any of them (with_core picks the one this pass runs on). Without a waveform a split pass
+// runs on the variant that holds only its part (harris_core's PARTS), so a clock evaluates that part
+// alone; each pass starts from `start` and clears what it uses, so which variant ran the previous
+// pass does not matter. The waveform build is the whole core, as the hardware is.
 struct HarrisRtl::Model {
     VerilatedContext context;
     std::unique_ptr<Vharris_core> plain;
+    std::unique_ptr<Vharris_core_stage1> stage1_only;
+    std::unique_ptr<Vharris_core_stage2> stage2_only;
     std::unique_ptr<Vharris_core_fst> traced;
+    HarrisPass pass = HarrisPass::Fused;
     std::unique_ptr<VerilatedFstC> fst;
     // The waveform's clock: rising edge of the next clock, the period, and the dumped window
     // (from > to: nothing dumped).
@@ -39,11 +47,29 @@ struct HarrisRtl::Model {
     bool running = false;
     int width = 0;
     int height = 0;
+    HarrisParams params;
     std::uint64_t pass_cycles = 0;
 
     template <class F>
     decltype(auto) with_core(F&& f) {
-        return traced ? f(*traced) : f(*plain);
+        if (traced) return f(*traced);
+        switch (pass) {
+        case HarrisPass::Stage1: return f(*stage1_only);
+        case HarrisPass::Stage2: return f(*stage2_only);
+        case HarrisPass::Fused: break;
+        }
+        return f(*plain);
+    }
+    // Every variant this driver made, for what applies to all of them (reset, final).
+    template <class F>
+    void each_core(F&& f) {
+        if (traced) {
+            f(*traced);
+            return;
+        }
+        f(*plain);
+        f(*stage1_only);
+        f(*stage2_only);
     }
 
     template <class Core>
@@ -69,6 +95,8 @@ HarrisRtl::HarrisRtl(const std::string& fst_path) : model_(std::make_unique<Mode
     Model& m = *model_;
     if (fst_path.empty()) {
         m.plain = std::make_unique<Vharris_core>(&m.context, "harris_core");
+        m.stage1_only = std::make_unique<Vharris_core_stage1>(&m.context, "harris_core");
+        m.stage2_only = std::make_unique<Vharris_core_stage2>(&m.context, "harris_core");
     } else {
         m.context.traceEverOn(true);
         m.traced = std::make_unique<Vharris_core_fst>(&m.context, "harris_core");
@@ -83,13 +111,13 @@ HarrisRtl::HarrisRtl(const std::string& fst_path) : model_(std::make_unique<Mode
 }
 
 HarrisRtl::~HarrisRtl() {
-    model_->with_core([](auto& core) { core.final(); });
+    model_->each_core([](auto& core) { core.final(); });
     if (model_->fst) model_->fst->close();
 }
 
 void HarrisRtl::reset() {
     Model& m = *model_;
-    m.with_core([&m](auto& core) {
+    m.each_core([&m](auto& core) {
         core.start = 0;
         core.in_valid = 0;
         core.rst = 1;
@@ -111,12 +139,7 @@ void HarrisRtl::configure(int width, int height, const HarrisParams& params) {
     validate(params);
     Model& m = *model_;
     if (m.running) throw std::logic_error("harris rtl: configure() while a pass is running");
-    m.with_core([&](auto& core) {
-        core.cfg_width = static_cast<std::uint16_t>(width);
-        core.cfg_height = static_cast<std::uint16_t>(height);
-        core.cfg_threshold = static_cast<std::uint32_t>(params.threshold);
-        core.cfg_nms_window = static_cast<std::uint8_t>(params.nms_window);
-    });
+    m.params = params;
     m.width = width;
     m.height = height;
     m.configured = true;
@@ -126,7 +149,12 @@ void HarrisRtl::start(HarrisPass pass) {
     Model& m = *model_;
     if (!m.configured) throw std::logic_error("harris rtl: start() before configure()");
     if (m.running) throw std::logic_error("harris rtl: start() while a pass is running");
-    m.with_core([pass](auto& core) {
+    m.pass = pass;
+    m.with_core([&m, pass](auto& core) {
+        core.cfg_width = static_cast<std::uint16_t>(m.width);
+        core.cfg_height = static_cast<std::uint16_t>(m.height);
+        core.cfg_threshold = static_cast<std::uint32_t>(m.params.threshold);
+        core.cfg_nms_window = static_cast<std::uint8_t>(m.params.nms_window);
         core.cfg_pass = static_cast<std::uint8_t>(pass);
         core.start = 1;
     });
