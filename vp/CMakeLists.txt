@@ -18,7 +18,7 @@ target_link_libraries(rvp_platform PUBLIC rvp_ekf_ref rvp_cpu rvp_bus rvp_memory
 
 add_library(rvp_replay STATIC replay/replay.cpp replay/replay_csv.cpp)
 target_link_libraries(rvp_replay PUBLIC rvp_scenario rvp_world rvp_harris_ref rvp_stereo_ref rvp_ekf_ref rvp_sha256
-                                         ${OpenCV_LIBS})
+                                         opencv_imgproc)
 
 # The SLAM firmware's link to the VP: its parameters from the scenario, its report against the ground truth.
 # The interface of firmware links (vp/run/firmware_link.h) and their registry.
@@ -27,7 +27,7 @@ target_link_libraries(rvp_firmware_link PUBLIC rvp_platform rvp_scenario)
 
 add_library(rvp_slam_link STATIC slam/slam_link.cpp slam/top_view.cpp)
 target_include_directories(rvp_slam_link PUBLIC ${CMAKE_SOURCE_DIR}/firmware/slam ${CMAKE_SOURCE_DIR}/firmware/stereo)
-target_link_libraries(rvp_slam_link PUBLIC rvp_firmware_link rvp_replay rvp_ekf_engine_ref rvp_world fmt::fmt ${OpenCV_LIBS}
+target_link_libraries(rvp_slam_link PUBLIC rvp_firmware_link rvp_replay rvp_ekf_engine_ref rvp_world fmt::fmt opencv_imgproc
                       PkgConfig::SystemC)
 
 # The XBee firmware link sees the SoC, which holds the host bridge: a target above both.

@@ -3,10 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
-
 #include "core/input_error.h"
+#include "rtl/common/image_codecs.h"
 #include "core/log.h"
 #include "core/output_file.h"
 
@@ -204,7 +202,7 @@ void Ch7301c::emit(std::uint64_t frame, const cv::Mat& bgr, double frame_rate_hz
         std::snprintf(name, sizeof name, "dvi_%06llu.png", static_cast<unsigned long long>(frame));
         const std::string path = (std::filesystem::path(output_dir_) / name).string();
         std::vector<unsigned char> png;
-        if (!cv::imencode(".png", bgr, png)) {
+        if (!codecs::imencode(".png", bgr, png)) {
             log::error(basename(), "cannot encode " + path);
             return;
         }
@@ -217,8 +215,8 @@ void Ch7301c::emit(std::uint64_t frame, const cv::Mat& bgr, double frame_rate_hz
     if (!video_) {
         const std::string path = (std::filesystem::path(output_dir_) / "dvi.avi").string();
         // Kept frames play at the rate they were kept at, so the video runs in simulated real time.
-        video_ = std::make_unique<cv::VideoWriter>(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
-                                                   frame_rate_hz / static_cast<double>(every_), bgr.size());
+        video_ = std::make_unique<codecs::VideoWriter>(path, "MJPG", frame_rate_hz / static_cast<double>(every_),
+                                                       bgr.size());
         if (!video_->isOpened()) {
             log::error(basename(), "cannot open " + path + " for writing (OpenCV VideoWriter, MJPG)");
             return;

@@ -29,9 +29,11 @@
 #include "core/config.h"
 
 namespace cv {
-class VideoWriter;
 class Mat;
 }  // namespace cv
+namespace rvp::codecs {
+class VideoWriter;
+}  // namespace rvp::codecs
 
 namespace rvp {
 
@@ -104,7 +106,7 @@ private:
     mutable bool picture_stale_ = false;
     int last_width_ = 0, last_height_ = 0;
     std::string last_refusal_;
-    std::unique_ptr<cv::VideoWriter> video_;
+    std::unique_ptr<codecs::VideoWriter> video_;
     std::vector<std::string> files_;
     std::uint64_t writes_ = 0, reads_ = 0, ignored_writes_ = 0, frames_in_ = 0, frames_shown_ = 0, frames_refused_ = 0,
                   files_written_ = 0;

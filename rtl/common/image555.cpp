@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "core/input_error.h"
+#include "rtl/common/image_codecs.h"
 #include "core/input_file.h"
 
 namespace rvp {
@@ -148,7 +149,7 @@ cv::Mat read_image_bgr(const std::string& path, const std::string& what) {
                          " is a truncated JPEG (the data ends before the end-of-image marker)");
     cv::Mat m;
     try {
-        m = cv::imdecode(cv::_InputArray(bytes.data(), static_cast<int>(bytes.size())), cv::IMREAD_COLOR);
+        m = codecs::imdecode(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), cv::IMREAD_COLOR);
     } catch (const cv::Exception& e) {
         throw InputError(path + ": cannot decode the " + what + ": " + e.msg);
     }

@@ -14,7 +14,8 @@ add_library(rvp_calibrate_test_data STATIC opencv_rig.cpp)
 target_link_libraries(rvp_calibrate_test_data PUBLIC rvp_stereo_test_data)
 target_compile_definitions(rvp_calibrate_test_data PRIVATE RVP_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
-rvp_add_gtest(test_stereo_calibrate SOURCES test_stereo_calibrate.cpp LIBS rvp_calibrate rvp_calibrate_test_data)
+rvp_add_gtest(test_stereo_calibrate SOURCES test_stereo_calibrate.cpp LIBS rvp_calibrate rvp_calibrate_test_data
+              opencv_imgcodecs)
 rvp_add_gtest(test_distortion_models SOURCES test_distortion_models.cpp LIBS rvp_calibrate_test_data)
 rvp_add_gtest(test_bouguet_refit SOURCES test_bouguet_refit.cpp LIBS rvp_calibrate_test_data)
 rvp_add_gtest(test_soc_calibration_file SOURCES test_soc_calibration_file.cpp

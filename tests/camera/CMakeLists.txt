@@ -1,8 +1,8 @@
 # Cameras, SCCB controller and capture DMA: one test file per model, plus the camera_demo
 # scenario and its bad-input case through robot-vp.
-rvp_add_gtest(test_ov7720 SOURCES test_ov7720.cpp LIBS rvp_ov7720)
+rvp_add_gtest(test_ov7720 SOURCES test_ov7720.cpp LIBS rvp_ov7720 opencv_imgcodecs)
 rvp_add_gtest(test_sccb SOURCES test_sccb.cpp LIBS rvp_sccb rvp_ov7720)
-rvp_add_gtest(test_cam_rx SOURCES test_cam_rx.cpp LIBS rvp_cam_rx rvp_ov7720 rvp_memory rvp_ddr2)
+rvp_add_gtest(test_cam_rx SOURCES test_cam_rx.cpp LIBS rvp_cam_rx rvp_ov7720 rvp_memory rvp_ddr2 opencv_imgcodecs)
 
 set(camera_scenarios ${CMAKE_SOURCE_DIR}/scenarios)
 set(camera_bad ${CMAKE_CURRENT_SOURCE_DIR}/bad)

@@ -2,7 +2,7 @@
 # scenario end to end through robot-vp.
 rvp_add_gtest(test_i2c SOURCES test_i2c.cpp LIBS rvp_i2c rvp_ch7301c rvp_dvi_out rvp_ddr2)
 rvp_add_gtest(test_ch7301c SOURCES test_ch7301c.cpp LIBS rvp_i2c rvp_ch7301c rvp_dvi_out rvp_ddr2)
-rvp_add_gtest(test_dvi_out SOURCES test_dvi_out.cpp LIBS rvp_i2c rvp_ch7301c rvp_dvi_out rvp_ddr2)
+rvp_add_gtest(test_dvi_out SOURCES test_dvi_out.cpp LIBS rvp_i2c rvp_ch7301c rvp_dvi_out rvp_ddr2 opencv_imgcodecs)
 
 
 # The firmware's drawing library and the demo's test picture, built natively.
@@ -17,7 +17,7 @@ rvp_cli_test(scenario.dvi_demo 0 "dvi_demo done.*expectations hold"
 # The picture the demo scanned out, pixel by pixel against the one this test draws itself; only
 # after the scenario (not a gtest_discover case: it needs the scenario's PNG).
 add_executable(test_dvi_demo_picture test_dvi_demo_picture.cpp $<TARGET_OBJECTS:rvp_test_sc_main>)
-target_link_libraries(test_dvi_demo_picture PRIVATE GTest::gtest_main rvp_dvi_drawing rvp_ch7301c)
+target_link_libraries(test_dvi_demo_picture PRIVATE GTest::gtest_main rvp_dvi_drawing rvp_ch7301c opencv_imgcodecs)
 add_test(NAME scenario.dvi_demo_picture COMMAND test_dvi_demo_picture)
 set_tests_properties(scenario.dvi_demo_picture PROPERTIES DEPENDS scenario.dvi_demo FIXTURES_REQUIRED dvi_demo_png
                      ENVIRONMENT "RVP_DVI_DEMO_PNG=${dvi_out_dir}/dvi_demo/dvi_000002.png")

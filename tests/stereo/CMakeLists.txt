@@ -1,6 +1,6 @@
 # Stereo matcher and triangulation references, on the real chessboard pairs of OpenCV's samples.
 add_library(rvp_stereo_test_data STATIC chessboard_pairs.cpp match_evaluation.cpp)
-target_link_libraries(rvp_stereo_test_data PUBLIC rvp_stereo_ref rvp_test_data)
+target_link_libraries(rvp_stereo_test_data PUBLIC rvp_stereo_ref rvp_test_data opencv_imgcodecs)
 target_include_directories(rvp_stereo_test_data PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(rvp_stereo_test_data PRIVATE RVP_BINARY_DIR="${CMAKE_BINARY_DIR}")
 

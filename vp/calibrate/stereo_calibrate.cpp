@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/input_error.h"
+#include "rtl/common/image_codecs.h"
 #include "rtl/common/stereo_folder.h"
 
 namespace rvp::calibrate {
@@ -176,7 +177,7 @@ void write_overlay(const std::string& path, const cv::Mat& left, const cv::Mat& 
     cv::putText(canvas, caption, cv::Point(8, 22), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
     cv::putText(canvas, caption, cv::Point(8, 22), cv::FONT_HERSHEY_SIMPLEX, 0.6,
                 caption.rfind("rejected", 0) == 0 ? cv::Scalar(0, 0, 255) : cv::Scalar(0, 255, 0), 1, cv::LINE_AA);
-    if (!cv::imwrite(path, canvas)) throw InputError(path + ": cannot write the overlay image");
+    if (!codecs::imwrite(path, canvas)) throw InputError(path + ": cannot write the overlay image");
 }
 
 // Mean distance of each corner to the epipolar line of its partner, both directions, in the
@@ -303,8 +304,8 @@ Result calibrate(const Options& options, const std::function<void(const std::str
         o.name = f.name;
         o.left_file = f.left.string();
         o.right_file = f.right.string();
-        const cv::Mat left = cv::imread(o.left_file, cv::IMREAD_GRAYSCALE);
-        const cv::Mat right = cv::imread(o.right_file, cv::IMREAD_GRAYSCALE);
+        const cv::Mat left = codecs::imread(o.left_file, cv::IMREAD_GRAYSCALE);
+        const cv::Mat right = codecs::imread(o.right_file, cv::IMREAD_GRAYSCALE);
         std::vector<cv::Point2f> lc, rc;
         bool left_found = false, right_found = false;
         if (left.empty() || right.empty()) {

@@ -7,10 +7,10 @@
 #include <functional>
 #include <map>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/input_error.h"
+#include "rtl/common/image_codecs.h"
 #include "core/output_file.h"
 #include "core/sha256.h"
 #include "rtl/ekf/ref/camera_measurement.h"
@@ -129,7 +129,7 @@ void write_overlay(const std::string& path, const world::StereoFrame& f, const s
         cv::drawMarker(canvas, cv::Point(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))),
                        {0, 0, 255}, cv::MARKER_CROSS, 8, 1);
     std::vector<unsigned char> png;
-    if (!cv::imencode(".png", canvas, png)) throw OutputError(path + ": cannot encode the overlay image");
+    if (!codecs::imencode(".png", canvas, png)) throw OutputError(path + ": cannot encode the overlay image");
     write_output_file(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()), "overlay image");
 }
 

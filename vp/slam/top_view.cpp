@@ -4,10 +4,10 @@
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/output_file.h"
+#include "rtl/common/image_codecs.h"
 
 namespace rvp::slam {
 
@@ -104,7 +104,7 @@ void write_top_view(const std::string& path, const std::vector<TopViewPose>& tru
                 kLandmarkColour, 1, cv::LINE_AA);
     cv::putText(img, "grid 1 m", {kSize - 120, 30}, font, 0.5, cv::Scalar(120, 120, 120), 1, cv::LINE_AA);
     std::vector<unsigned char> png;
-    if (!cv::imencode(".png", img, png)) throw OutputError(path + ": cannot encode the top-view plot");
+    if (!codecs::imencode(".png", img, png)) throw OutputError(path + ": cannot encode the top-view plot");
     write_output_file(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()), "top-view plot");
 }
 

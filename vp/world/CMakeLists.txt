@@ -8,7 +8,7 @@ add_library(rvp_world STATIC
   renderer.cpp
   scene.cpp)
 target_include_directories(rvp_world PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(rvp_world PUBLIC rvp_image rvp_config rvp_stereo_ref yaml-cpp Eigen3::Eigen ${OpenCV_LIBS}
+target_link_libraries(rvp_world PUBLIC rvp_image rvp_config rvp_stereo_ref yaml-cpp Eigen3::Eigen opencv_imgproc
                       Threads::Threads)
 # Image textures not beside the scenario are looked up in the OpenCV sample images scripts/setup
 # fetches into the build tree (RVP_TEST_DATA), so room.yaml's aloeL.jpg needs no path.
