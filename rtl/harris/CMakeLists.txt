@@ -30,12 +30,12 @@ set(RVP_HARRIS_VERILOG
   verilog/harris_stream_position.v
   verilog/harris_flag_delay.v)
 rvp_verilate(rvp_harris_verilated TOP harris_core SOURCES ${RVP_HARRIS_VERILOG})
-# One variant per split pass (harris_core's PARTS): a Stage1 pass clocks only stage 1, a Stage2 pass
-# only stage 2 and the NMS, where the whole core evaluates both parts' logic on every clock.
+# One variant per split pass (harris_core.v's HARRIS_WITHOUT_* macros): a Stage1 pass clocks only
+# stage 1, a Stage2 pass only stage 2 and the NMS, where the whole core evaluates both on every clock.
 rvp_verilate(rvp_harris_verilated_stage1 TOP harris_core PREFIX Vharris_core_stage1 SOURCES ${RVP_HARRIS_VERILOG}
-             VERILATOR_ARGS -GPARTS=1)
+             VERILATOR_ARGS -DHARRIS_WITHOUT_STAGE2)
 rvp_verilate(rvp_harris_verilated_stage2 TOP harris_core PREFIX Vharris_core_stage2 SOURCES ${RVP_HARRIS_VERILOG}
-             VERILATOR_ARGS -GPARTS=2)
+             VERILATOR_ARGS -DHARRIS_WITHOUT_STAGE1)
 # The waveform variant (robot-vp --wave harris): same Verilog with FST tracing, class Vharris_core_fst.
 rvp_verilate(rvp_harris_verilated_fst TOP harris_core PREFIX Vharris_core_fst TRACE_FST SOURCES ${RVP_HARRIS_VERILOG})
 

@@ -28,8 +28,8 @@ GradientProductSums unpack_store_word(std::uint64_t word) {
 
 // Every Verilated build of the core has the same ports, so every port-level operation is written
 // once, for any of them (with_core picks the one this pass runs on). Without a waveform a split pass
-// runs on the variant that holds only its part (harris_core's PARTS), so a clock evaluates that part
-// alone; each pass starts from `start` and clears what it uses, so which variant ran the previous
+// runs on the variant that holds only its part (harris_core.v's HARRIS_WITHOUT_STAGE1 and _STAGE2), so a clock
+// evaluates that part alone; each pass starts from `start` and clears what it uses, so which variant ran the previous
 // pass does not matter. The waveform build is the whole core, as the hardware is.
 struct HarrisRtl::Model {
     VerilatedContext context;

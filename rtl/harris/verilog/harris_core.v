@@ -8,14 +8,14 @@
 // when in_ready is high and in_valid low the whole core stalls for that cycle. Outputs have only a
 // valid: the consumer takes every one. Configuration is latched at start; width 1..MAX_WIDTH,
 // height 1..2047, nms_window 4..8, threshold 0..2^31-1 (the driver checks the ranges).
-// PARTS says which parts are built: 3 (the default, the hardware) both; 1 stage 1 only, for STAGE1
-// passes; 2 stage 2 and NMS only, for STAGE2 passes. A variant with a part left out gives the same
-// outputs as the whole core on the passes it can run; the simulation builds one variant per pass so
-// a clock evaluates only the part the pass uses (Verilator evaluates a frozen part's logic anyway).
+// Simulation variants: defining HARRIS_WITHOUT_STAGE1 leaves stage 1 out (for STAGE2 passes),
+// HARRIS_WITHOUT_STAGE2 stage 2 and the NMS (for STAGE1 passes). A variant gives the same outputs as
+// the whole core on the passes it can run; the simulation builds one per split pass so a clock
+// evaluates only the part the pass uses (Verilator evaluates a frozen part's logic anyway). Macros,
+// not a generate block, so the whole core's hierarchy (stage1, stage2, nms) stays as it is.
 module harris_core #(
     parameter integer MAX_WIDTH = 640,
-    parameter integer ADDR_BITS = 10,
-    parameter integer PARTS = 3
+    parameter integer ADDR_BITS = 10
 ) (
     input  wire        clk,
     input  wire        rst,
@@ -65,20 +65,18 @@ module harris_core #(
     // Stage 1.
     wire [47:0] s1_word;
     wire s1_valid, s1_first, s1_last;
-    generate
-        if (PARTS % 2 == 1) begin : with_stage1
-            harris_stage1 #(.MAX_WIDTH(MAX_WIDTH), .ADDR_BITS(ADDR_BITS)) stage1 (
-                .clk(clk), .rst(rst), .ce(ce_stage1), .clear(begin_pass), .width(width), .height(height),
-                .in_pixel(take ? in_data[14:0] : 15'd0), .in_first(first_input && pass != PASS_STAGE2),
-                .store_word(s1_word), .out_valid(s1_valid), .out_first(s1_first), .out_last(s1_last));
-        end else begin : without_stage1
-            assign s1_word = 48'd0;
-            assign s1_valid = 1'b0;
-            assign s1_first = 1'b0;
-            assign s1_last = 1'b0;
-            wire unused_stage1 = &{1'b0, ce_stage1};
-        end
-    endgenerate
+`ifndef HARRIS_WITHOUT_STAGE1
+    harris_stage1 #(.MAX_WIDTH(MAX_WIDTH), .ADDR_BITS(ADDR_BITS)) stage1 (
+        .clk(clk), .rst(rst), .ce(ce_stage1), .clear(begin_pass), .width(width), .height(height),
+        .in_pixel(take ? in_data[14:0] : 15'd0), .in_first(first_input && pass != PASS_STAGE2),
+        .store_word(s1_word), .out_valid(s1_valid), .out_first(s1_first), .out_last(s1_last));
+`else
+    assign s1_word = 48'd0;
+    assign s1_valid = 1'b0;
+    assign s1_first = 1'b0;
+    assign s1_last = 1'b0;
+    wire unused_stage1 = &{1'b0, ce_stage1};
+`endif
 
     // Stage 2: fed by stage 1 (FUSED) or by the input (STAGE2). Then non-maximum suppression over the map.
     wire from_input = (pass == PASS_STAGE2);
@@ -89,32 +87,30 @@ module harris_core #(
     wire nms_valid, nms_last;
     wire [10:0] nms_x, nms_y;
     wire [31:0] nms_r;
-    generate
-        if (PARTS >= 2) begin : with_stage2
-            harris_stage2 #(.MAX_WIDTH(MAX_WIDTH), .ADDR_BITS(ADDR_BITS)) stage2 (
-                .clk(clk), .rst(rst), .ce(ce_stage2), .clear(begin_pass), .width(width), .height(height),
-                .threshold(threshold), .in_store_word(s2_in), .in_first(s2_in_first),
-                .response(s2_response), .map_word(s2_map),
-                .out_valid(s2_valid), .out_first(s2_first), .out_last(s2_last));
-            harris_nms #(.MAX_WIDTH(MAX_WIDTH), .ADDR_BITS(ADDR_BITS)) nms (
-                .clk(clk), .rst(rst), .ce(ce_stage2), .clear(begin_pass), .width(width), .height(height),
-                .pixel_count(pixel_count), .window(nms_window), .in_map(s2_map), .in_first(s2_first),
-                .corner_valid(nms_valid), .corner_x(nms_x), .corner_y(nms_y), .corner_r(nms_r),
-                .out_last(nms_last));
-        end else begin : without_stage2
-            assign s2_response = 32'd0;
-            assign s2_map = 32'd0;
-            assign s2_valid = 1'b0;
-            assign s2_first = 1'b0;
-            assign s2_last = 1'b0;
-            assign nms_valid = 1'b0;
-            assign nms_last = 1'b0;
-            assign nms_x = 11'd0;
-            assign nms_y = 11'd0;
-            assign nms_r = 32'd0;
-            wire unused_stage2 = &{1'b0, ce_stage2, s2_in, s2_in_first, s2_first, threshold, nms_window};
-        end
-    endgenerate
+`ifndef HARRIS_WITHOUT_STAGE2
+    harris_stage2 #(.MAX_WIDTH(MAX_WIDTH), .ADDR_BITS(ADDR_BITS)) stage2 (
+        .clk(clk), .rst(rst), .ce(ce_stage2), .clear(begin_pass), .width(width), .height(height),
+        .threshold(threshold), .in_store_word(s2_in), .in_first(s2_in_first),
+        .response(s2_response), .map_word(s2_map),
+        .out_valid(s2_valid), .out_first(s2_first), .out_last(s2_last));
+    harris_nms #(.MAX_WIDTH(MAX_WIDTH), .ADDR_BITS(ADDR_BITS)) nms (
+        .clk(clk), .rst(rst), .ce(ce_stage2), .clear(begin_pass), .width(width), .height(height),
+        .pixel_count(pixel_count), .window(nms_window), .in_map(s2_map), .in_first(s2_first),
+        .corner_valid(nms_valid), .corner_x(nms_x), .corner_y(nms_y), .corner_r(nms_r),
+        .out_last(nms_last));
+`else
+    assign s2_response = 32'd0;
+    assign s2_map = 32'd0;
+    assign s2_valid = 1'b0;
+    assign s2_first = 1'b0;
+    assign s2_last = 1'b0;
+    assign nms_valid = 1'b0;
+    assign nms_last = 1'b0;
+    assign nms_x = 11'd0;
+    assign nms_y = 11'd0;
+    assign nms_r = 32'd0;
+    wire unused_stage2 = &{1'b0, ce_stage2, s2_in, s2_in_first, s2_first, threshold, nms_window};
+`endif
 
     wire final_last = (pass == PASS_STAGE1) ? s1_last : nms_last;
     assign done = busy && advanced && final_last;
