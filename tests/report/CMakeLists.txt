@@ -73,4 +73,4 @@ rvp_cli_test(report.wave_needs_rtl 2 "--set harris.model=tlm: --wave harris reco
              run ${CMAKE_SOURCE_DIR}/scenarios/corner_budget.yaml --out ${RVP_WAVE_BAD} --wave harris --set harris.model=tlm)
 
 # The SLAM top view: metre ticks and the enlarged box of a short path.
-rvp_add_gtest(test_top_view SOURCES test_top_view.cpp LIBS rvp_slam_link)
+rvp_add_gtest(test_top_view SOURCES test_top_view.cpp LIBS rvp_slam_link opencv_imgcodecs)
