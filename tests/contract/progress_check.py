@@ -130,7 +130,7 @@ def terminal(vp, scenarios, out):
     term = Terminal()
     term.feed(text)
     screen = term.screen()
-    console = [line for line in screen if re.search(r"frame \d+ cam_(left|right)", line)]
+    console = [line for line in screen if re.search(r"cam_(left|right) capture \d+ \(pair \d+\)", line)]
     if len(console) != 6:  # frames 0 to 2 of both cameras
         fail(f"expected the 6 frame lines of the console, found {len(console)}:\n" + "\n".join(screen))
     progress = re.compile(r"simulated [\d.]+ s of")

@@ -157,8 +157,8 @@ TEST(HtmlReport, SlamKeyframesListTheFirmwaresNamedPhases) {
     ASSERT_NE(table, std::string::npos);
     const std::string rows = page.substr(table, page.find("</table>", table) - table);
     EXPECT_NE(rows.find("<th>keyframe</th><th>capture</th><th>harris left</th><th>ekf update</th>"), std::string::npos);
-    EXPECT_NE(rows.find("<td class=\"num\">1</td><td class=\"num\">30 ms</td><td class=\"num\">6.6 ms</td>"
-                        "<td class=\"num\">30 ms</td>"),
+    EXPECT_NE(rows.find("<td class=\"num\">1</td><td class=\"num\">30.0 ms</td><td class=\"num\">6.60 ms</td>"
+                        "<td class=\"num\">30.0 ms</td>"),
               std::string::npos)
         << rows;
     // Without named phases (a firmware that only marks numbers) there is no such table.
