@@ -15,7 +15,7 @@ if(RVP_FUZZ)
     set_property(GLOBAL APPEND PROPERTY RVP_FUZZERS fuzz_${name})
   endfunction()
 
-  rvp_add_fuzzer(scenario SOURCES fuzz_scenario.cpp LIBS rvp_scenario rvp_platform rvp_slam_link)
+  rvp_add_fuzzer(scenario SOURCES fuzz_scenario.cpp LIBS rvp_scenario rvp_platform rvp_slam_link atomic)  # Verilator runtime
   rvp_add_fuzzer(world SOURCES fuzz_world.cpp LIBS rvp_world)
   rvp_add_fuzzer(elf SOURCES fuzz_elf.cpp LIBS rvp_cpu)
   rvp_add_fuzzer(calibration SOURCES fuzz_calibration.cpp LIBS rvp_stereo_ref)
