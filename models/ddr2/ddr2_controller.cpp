@@ -153,14 +153,17 @@ std::int64_t Controller::free_slot(std::int64_t cycle) const {
 // the last ACT and for its bank (at least the least constrained bank); a RD/WR for tCCD and the data
 // bus (a read's data follows the previous burst, RL after its command; a write's WL = RL - 1 plus the
 // turnaround); a PRE for tRAS/tRTP/tWR of its open bank; PREA and REF for the refresh due cycle. Each
-// term only grows as commands are committed (ACTs and column commands issue in order, a newly opened
-// bank's bound lies after its ACT), so the watermark never decreases.
+// term is a lower bound on every later command of its kind (ACTs and column commands issue in order, a
+// newly opened bank's bound lies after its ACT), so no later command lands below a watermark once
+// computed, even where the formula's value dips when a bank opens after a time with all closed.
 std::int64_t Controller::watermark() const {
     std::int64_t bank_act = banks_[0].next_act.cycle;
     for (const Bank& b : banks_) bank_act = std::min(bank_act, b.next_act.cycle);
-    std::int64_t w =
-        std::min({std::max(act_to_act_.cycle, bank_act),
-                  std::max(column_to_column_.cycle, data_free_.cycle - config_.timing.RL), next_refresh_due_});
+    const std::int64_t next_act = std::max(act_to_act_.cycle, bank_act);
+    // With every bank closed a column command needs an ACT first, so it comes after next_act.
+    const std::int64_t next_column =
+        open_count_ == 0 ? next_act : std::max(column_to_column_.cycle, data_free_.cycle - config_.timing.RL);
+    std::int64_t w = std::min({next_act, next_column, next_refresh_due_});
     for (const Bank& b : banks_)
         if (b.open_row >= 0) w = std::min(w, b.next_pre.cycle);
     return w;
@@ -449,12 +452,14 @@ void Controller::skip_idle_refreshes(std::int64_t cycle) {
     if (log_)
         for (std::int64_t k = 0; k < skipped; ++k) log(CommandKind::REF, due + k * t.tREFI, -1, -1, -1);
     const std::int64_t last = due + (skipped - 1) * t.tREFI;
-    occupy(last);
     // Owned by no access: any bound it sets lies before the access that triggered it arrived.
     refresh_done_ = {last + t.tRFC, 0, -1, true, true};
     for (Bank& b : banks_) b.next_act = refresh_done_;
     next_refresh_due_ = last + t.tREFI;
     stats_.refreshes += static_cast<std::uint64_t>(skipped);
+    // After the bounds: the watermark is then past the idle gap, so the command ring stays small
+    // (occupying first grew it to span the gap: 8 GiB for a 10^9-cycle pause).
+    occupy(last);
 }
 
 AccessResult Controller::access(std::int64_t arrival, std::uint64_t address, bool is_write, std::uint64_t length) {

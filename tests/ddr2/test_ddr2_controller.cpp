@@ -12,6 +12,8 @@
 #include <map>
 #include <random>
 
+#include <sys/resource.h>
+
 #include "core/input_error.h"
 #include "models/ddr2/ddr2_controller.h"
 #include "tests/ddr2/ddr2_command_checker.h"
@@ -562,4 +564,23 @@ TEST(Ddr2ControllerLegality, LongRefreshIntervalUnderSaturatedTraffic) {
     checker.check(traffic.log, traffic.end);
     EXPECT_TRUE(checker.errors.empty()) << checker.report();
     EXPECT_GT(c.stats().refreshes, 50u);
+}
+
+// A pause of 10^9 clocks with a row left open (found by fuzz_ddr2_trace): the refreshes of the gap
+// are skipped in one step and the command ring stays small. Before, it grew to span the gap (8 GiB,
+// 10 s). The bound: 256 MiB of resident growth, far below the 8 GiB and far above the ring's size.
+TEST(Ddr2Controller, ALongIdleGapWithAnOpenRowNeedsNoMemoryForTheGap) {
+    Controller c(test::controller_config());
+    const auto resident_kib = [] {
+        rusage usage{};
+        getrusage(RUSAGE_SELF, &usage);
+        return usage.ru_maxrss;
+    };
+    const long before = resident_kib();
+    c.access(0, 0, false, 64);
+    const std::int64_t gap = 1000000000;
+    const AccessResult r = c.access(gap, 0x40, false, 64);
+    EXPECT_LT(resident_kib() - before, 256 * 1024);
+    EXPECT_GE(r.first_command, gap);
+    EXPECT_EQ(c.stats().refreshes, static_cast<std::uint64_t>(gap / test::controller_config().timing.tREFI));
 }
