@@ -45,6 +45,28 @@ void rvp_ekf_engine_on_interrupt(void) {
     op_ended = true;
 }
 
+/* Starts the operation whose registers are written and sleeps until its interrupt; 0 when it ended
+ * well, -1 on a bus error. Interrupts are off while the flag is tested, so the wake-up cannot slip
+ * in between. */
+static int start_and_wait(void) {
+    op_ended = false;
+    op_failed = false;
+    ekf_write(EKF_CTRL, EKF_CTRL_IRQ_ENABLE_MASK | EKF_CTRL_START_MASK);
+    for (;;) {
+        rvp_interrupts_disable();
+        if (op_ended) break;
+        const uint64_t asleep = rvp_simctl_time_ns();
+        rvp_wait_for_interrupt();
+        wfi_ns += rvp_simctl_time_ns() - asleep;
+        rvp_interrupts_enable();
+    }
+    rvp_interrupts_enable();
+    last_cycles = ekf_read(EKF_CYCLES);
+    last_stall_cycles = ekf_read(EKF_STALL_CYCLES);
+    total_cycles += last_cycles;
+    return op_failed ? -1 : 0;
+}
+
 int rvp_ekf_engine_run(const rvp_ekf_engine_op* op) {
     if (ekf_read(EKF_STATUS) & EKF_STATUS_BUSY_MASK) return -2;
     ekf_write(EKF_OP, op->op);
@@ -60,23 +82,7 @@ int rvp_ekf_engine_run(const rvp_ekf_engine_op* op) {
                 ekf_write(EKF_PSI_INV00 + 4u * (r * 3u + c), float_bits(op->psi_inv[r][c]));
         for (uint32_t i = 0; i < 3u; ++i) ekf_write(EKF_NU0 + 4u * i, float_bits(op->nu[i]));
     }
-    op_ended = false;
-    op_failed = false;
-    ekf_write(EKF_CTRL, EKF_CTRL_IRQ_ENABLE_MASK | EKF_CTRL_START_MASK);
-    /* Interrupts off while the flag is tested, so the wake-up cannot slip in between. */
-    for (;;) {
-        rvp_interrupts_disable();
-        if (op_ended) break;
-        const uint64_t asleep = rvp_simctl_time_ns();
-        rvp_wait_for_interrupt();
-        wfi_ns += rvp_simctl_time_ns() - asleep;
-        rvp_interrupts_enable();
-    }
-    rvp_interrupts_enable();
-    last_cycles = ekf_read(EKF_CYCLES);
-    last_stall_cycles = ekf_read(EKF_STALL_CYCLES);
-    total_cycles += last_cycles;
-    return op_failed ? -1 : 0;
+    return start_and_wait();
 }
 
 uint32_t rvp_ekf_engine_last_cycles(void) { return last_cycles; }
@@ -105,22 +111,7 @@ int rvp_ekf_assoc_run(uint32_t size, const float q[3], rvp_ekf_assoc_result* out
     ekf_write(EKF_OP, RVP_EKF_OP_ASSOCIATE);
     ekf_write(EKF_SIZE, size);
     for (uint32_t i = 0; i < 3u; ++i) ekf_write(EKF_ASSOC_Q0 + 4u * i, float_bits(q[i]));
-    op_ended = false;
-    op_failed = false;
-    ekf_write(EKF_CTRL, EKF_CTRL_IRQ_ENABLE_MASK | EKF_CTRL_START_MASK);
-    for (;;) {
-        rvp_interrupts_disable();
-        if (op_ended) break;
-        const uint64_t asleep = rvp_simctl_time_ns();
-        rvp_wait_for_interrupt();
-        wfi_ns += rvp_simctl_time_ns() - asleep;
-        rvp_interrupts_enable();
-    }
-    rvp_interrupts_enable();
-    last_cycles = ekf_read(EKF_CYCLES);
-    last_stall_cycles = ekf_read(EKF_STALL_CYCLES);
-    total_cycles += last_cycles;
-    if (op_failed) return -1;
+    if (start_and_wait() != 0) return -1;
     out->best = (int32_t)ekf_read(EKF_ASSOC_BEST);
     out->second = (int32_t)ekf_read(EKF_ASSOC_SECOND);
     out->best_pi = bits_float(ekf_read(EKF_ASSOC_BEST_PI));
