@@ -20,12 +20,7 @@ constexpr std::uint32_t kZero = 0x00000000u;
 }  // namespace
 
 std::string assoc_refusal(const AssocCommand& cmd) {
-    if (cmd.capacity < 3 || (cmd.capacity - 3) % 3 != 0 || cmd.capacity > kEngineMaxCapacity)
-        return "CAPACITY " + std::to_string(cmd.capacity) + " is not 3 + 3 * max_landmarks in 3.." +
-               std::to_string(kEngineMaxCapacity);
-    if (cmd.size < 3 || cmd.size > cmd.capacity || (cmd.size - 3) % 3 != 0)
-        return "SIZE " + std::to_string(cmd.size) + " is not 3 + 3N in 3..CAPACITY (" + std::to_string(cmd.capacity) +
-               ")";
+    if (std::string why = store_shape_refusal(cmd.capacity, cmd.size); !why.empty()) return why;
     if ((cmd.size - 3) / 3 > kAssocMaxLandmarks)
         return "SIZE " + std::to_string(cmd.size) + " holds more than the unit's " +
                std::to_string(kAssocMaxLandmarks) + " table rows";

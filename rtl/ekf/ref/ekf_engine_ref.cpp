@@ -114,17 +114,21 @@ std::uint32_t sigma_word(std::uint32_t capacity, std::uint32_t r, std::uint32_t 
 
 std::uint32_t store_words(std::uint32_t capacity) { return capacity + capacity * (capacity + 1) / 2; }
 
+std::string store_shape_refusal(std::uint32_t capacity, std::uint32_t size) {
+    if (capacity < 3 || (capacity - 3) % 3 != 0 || capacity > kEngineMaxCapacity)
+        return "CAPACITY " + std::to_string(capacity) + " is not 3 + 3 * max_landmarks in 3.." +
+               std::to_string(kEngineMaxCapacity);
+    if (size < 3 || size > capacity || (size - 3) % 3 != 0)
+        return "SIZE " + std::to_string(size) + " is not 3 + 3N in 3..CAPACITY (" + std::to_string(capacity) + ")";
+    return "";
+}
+
 std::string refusal(const EngineCommand& cmd) {
     const auto op = static_cast<std::uint32_t>(cmd.op);
     if (op > 2)
         return "OP " + std::to_string(op) +
                " is not an operation (0 PREDICT, 1 ADD_LANDMARK, 2 UPDATE; 3 ASSOCIATE is the association unit's)";
-    if (cmd.capacity < 3 || (cmd.capacity - 3) % 3 != 0 || cmd.capacity > kEngineMaxCapacity)
-        return "CAPACITY " + std::to_string(cmd.capacity) + " is not 3 + 3 * max_landmarks in 3.." +
-               std::to_string(kEngineMaxCapacity);
-    if (cmd.size < 3 || cmd.size > cmd.capacity || (cmd.size - 3) % 3 != 0)
-        return "SIZE " + std::to_string(cmd.size) + " is not 3 + 3N in 3..CAPACITY (" + std::to_string(cmd.capacity) +
-               ")";
+    if (std::string why = store_shape_refusal(cmd.capacity, cmd.size); !why.empty()) return why;
     if (cmd.size > kEngineMaxSize)
         return "SIZE " + std::to_string(cmd.size) + " exceeds the engine's " + std::to_string(kEngineMaxSize) +
                " pht/K rows";

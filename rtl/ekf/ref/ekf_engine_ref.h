@@ -31,6 +31,9 @@ constexpr std::uint32_t kEngineReadCredits = 64;
 std::uint32_t sigma_word(std::uint32_t capacity, std::uint32_t r, std::uint32_t c);
 // Words of a store laid out for `capacity` rows: capacity + capacity * (capacity + 1) / 2.
 std::uint32_t store_words(std::uint32_t capacity);
+// "" when CAPACITY and SIZE describe a store the engine and the association unit can use, else why,
+// naming the register.
+std::string store_shape_refusal(std::uint32_t capacity, std::uint32_t size);
 // "" when the engine accepts the command, else why, naming the register.
 std::string refusal(const EngineCommand& cmd);
 
