@@ -103,9 +103,8 @@ SOURCES := main.c
 include $(ROBOT_VP)/share/robot-vp/firmware/firmware.mk
 )";
 
-const char* kScenarioOutOfTree = R"(# @NAME@ on the VP: robot-vp run @NAME@.yaml (after building it: make, or cmake).
-# `firmware: @NAME@` is found as @NAME@.elf or build/@NAME@.elf next to this file.
-name: @NAME@
+// The scenario both skeletons write after their own header comment.
+const char* kScenarioBody = R"(name: @NAME@
 description: the @NAME@ firmware prints, waits 100 us and exits with code 0
 seed: 1
 firmware: @NAME@
@@ -115,6 +114,10 @@ expect:
     contains: "@NAME@: done"
   - metric: run.exit_code
     equals: 0
+)";
+
+const char* kScenarioOutOfTree = R"(# @NAME@ on the VP: robot-vp run @NAME@.yaml (after building it: make, or cmake).
+# `firmware: @NAME@` is found as @NAME@.elf or build/@NAME@.elf next to this file.
 )";
 
 const char* kCMakeInTree =
@@ -125,16 +128,6 @@ rvp_add_program(@NAME@)
 )";
 
 const char* kScenarioInTree = R"(# @NAME@ on the VP: ninja -C build firmware, then robot-vp run scenarios/@NAME@.yaml.
-name: @NAME@
-description: the @NAME@ firmware prints, waits 100 us and exits with code 0
-seed: 1
-firmware: @NAME@
-time_limit: 50ms
-expect:
-  - metric: uart.tx_text
-    contains: "@NAME@: done"
-  - metric: run.exit_code
-    equals: 0
 )";
 
 struct File {
@@ -187,10 +180,11 @@ int new_firmware(const NewFirmwareOptions& options) {
         std::vector<File> files;
         if (!options.dir.empty()) {
             const fs::path dir(options.dir);
-            files = {{dir / "main.c", fill(kMain, options.name)},
-                     {dir / "CMakeLists.txt", replace_prefix(fill(kCMakeOutOfTree, options.name))},
-                     {dir / "Makefile", replace_prefix(fill(kMakefile, options.name))},
-                     {dir / (options.name + ".yaml"), fill(kScenarioOutOfTree, options.name)}};
+            files = {
+                {dir / "main.c", fill(kMain, options.name)},
+                {dir / "CMakeLists.txt", replace_prefix(fill(kCMakeOutOfTree, options.name))},
+                {dir / "Makefile", replace_prefix(fill(kMakefile, options.name))},
+                {dir / (options.name + ".yaml"), fill(std::string(kScenarioOutOfTree) + kScenarioBody, options.name)}};
         } else {
             const fs::path tree = source_tree();
             std::error_code ec;
@@ -203,7 +197,8 @@ int new_firmware(const NewFirmwareOptions& options) {
                                  " exists; not overwritten (choose another NAME)");
             files = {{program / "main.c", fill(kMain, options.name)},
                      {program / "CMakeLists.txt", fill(kCMakeInTree, options.name)},
-                     {tree / "scenarios" / (options.name + ".yaml"), fill(kScenarioInTree, options.name)}};
+                     {tree / "scenarios" / (options.name + ".yaml"),
+                      fill(std::string(kScenarioInTree) + kScenarioBody, options.name)}};
         }
         write_all(files);
         for (const File& f : files) std::printf("wrote %s\n", f.path.string().c_str());
